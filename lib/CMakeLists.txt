@@ -33,12 +33,36 @@ add_library(nncd_nn_factory STATIC src/nn_factory.cpp)
 target_link_libraries(nncd_nn_factory PUBLIC nncd_nn_cgal)
 nncd_target_defaults(nncd_nn_factory)
 
+# nncd::collision: meshes, scenes, and the checkers (FCL, libccd, boxes, hypercube).
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl 0.7 REQUIRED)
+add_library(nncd_collision STATIC
+  src/mesh.cpp src/geometry.cpp src/scene.cpp
+  src/clearance_field.cpp src/fcl_checker.cpp
+  src/ccd_checker.cpp src/box_checker.cpp src/hypercube_checker.cpp)
+target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl ccd)
+nncd_target_defaults(nncd_collision)
+
+# nncd::local: the discrete local planner and the inflation it needs.
+add_library(nncd_local STATIC src/inflation.cpp)
+target_link_libraries(nncd_local PUBLIC nncd_collision)
+nncd_target_defaults(nncd_local)
+
 # nncd::io: reading states, meshes and problems; writing results.
-add_library(nncd_io STATIC src/state_csv.cpp)
-target_link_libraries(nncd_io PUBLIC nncd_space nncd_nn)
+find_package(assimp REQUIRED)
+add_library(nncd_io STATIC src/state_csv.cpp src/mesh_io.cpp src/omplapp_cfg.cpp)
+target_link_libraries(nncd_io PUBLIC nncd_space nncd_nn nncd_collision PRIVATE assimp::assimp)
 nncd_target_defaults(nncd_io)
 
-set(NNCD_LIBRARIES nncd_core nncd_space nncd_volume nncd_nn nncd_nn_cgal nncd_nn_factory nncd_io)
+# nncd::scenario: the procedural scenarios and OMPL.app problems, as Problems.
+add_library(nncd_scenario STATIC
+  src/problem.cpp src/scenario_spec.cpp src/omplapp_problem.cpp
+  src/hypercube.cpp src/grid3d.cpp src/random_polygons.cpp src/cubicles.cpp)
+target_link_libraries(nncd_scenario PUBLIC nncd_collision nncd_io)
+nncd_target_defaults(nncd_scenario)
+
+set(NNCD_LIBRARIES nncd_core nncd_space nncd_volume nncd_nn nncd_nn_cgal nncd_nn_factory
+    nncd_collision nncd_local nncd_io nncd_scenario)
 foreach(lib ${NNCD_LIBRARIES})
   string(REPLACE "nncd_" "" area ${lib})
   add_library(nncd::${area} ALIAS ${lib})

@@ -1,0 +1,65 @@
+#pragma once
+// The CD primitive: valid(state) says whether a state is collision free.
+// Every checker counts its calls; checkers are built once per scene (models,
+// requests, solvers, scratch) so that valid() allocates nothing.
+//
+// Checkers are final classes; templated code (the local planner, planners)
+// takes the concrete type and calls valid() without a virtual call, while
+// run-time code (the CLI) holds a Checker&.
+
+#include <cstdint>
+#include <string>
+
+namespace nncd {
+
+/// Counts of one checker since construction or reset_stats().
+struct CheckStats {
+  std::uint64_t calls = 0;           // valid() calls
+  std::uint64_t invalid = 0;         // ... that answered false
+  std::uint64_t out_of_bounds = 0;   // ... rejected by the bounds test alone
+  std::uint64_t narrow_phase = 0;    // exact geometric tests run (FCL, GJK, SAT, ...)
+  std::uint64_t certified_free = 0;  // bodies cleared without a narrow phase
+};
+
+/// The bounding volume of FCL's BVH models (FCL's BVHModel<BV>).
+enum class BvKind { kOBBRSS, kOBB, kRSS, kAABB, kKIOS };
+
+/// Options of the checkers; each reads what applies to it.
+struct CheckerOptions {
+  /// Inflation: a robot closer than `margin` to an obstacle (2 margin to
+  /// another robot) is in collision. With the local planner's spacing this
+  /// keeps a coarse resolution safe (paper Sec. 4.4; see local/inflation.hpp).
+  double margin = 0.0;
+  /// FCL: the bounding volume of every model (OMPL.app uses OBBRSS).
+  BvKind bv = BvKind::kOBBRSS;
+  /// FCL: clear robots far from every obstacle without a narrow phase, by a
+  /// sphere tree of each robot against a distance grid of the world. Exact:
+  /// the answer is the one FCL alone gives; off, every check runs FCL.
+  bool clearance_field = true;
+  /// FCL: cells of the distance grid along the longest side of the bounds.
+  int field_cells = 48;
+};
+
+/// "OBBRSS", "OBB", "RSS", "AABB", "kIOS" (case-insensitive); InputError otherwise.
+BvKind parse_bv_kind(const std::string& text);
+std::string bv_kind_name(BvKind kind);
+
+class Checker {
+ public:
+  virtual ~Checker() = default;
+
+  /// Short name, e.g. "fcl", "ccd_gjk", "box", "hypercube".
+  virtual std::string name() const = 0;
+  /// Doubles per state.
+  virtual int state_size() const = 0;
+  /// True when `state` is within bounds and collision free.
+  virtual bool valid(const double* state) = 0;
+
+  const CheckStats& stats() const { return stats_; }
+  void reset_stats() { stats_ = CheckStats{}; }
+
+ protected:
+  CheckStats stats_;
+};
+
+}  // namespace nncd

@@ -1,0 +1,47 @@
+#pragma once
+// valid(state) on FCL: each robot and the world are BVH models (OBBRSS by
+// default, as OMPL.app builds them), checked in the order
+//   bounds -> robot vs world -> robot vs robot,
+// stopping at the first contact. Contact is between surfaces, exactly as
+// fcl::collide() reports it for meshes (and so as OMPL.app sees it): a robot
+// wholly inside a closed obstacle touches no triangle and is valid.
+//
+// What makes it faster than calling fcl::collide() per check, for the same
+// answer on every state:
+//  - one request, one result, one traversal node per model pair, built once;
+//    the traversal is run directly, without fcl::collide()'s dispatch;
+//  - a robot whose sphere tree clears the world's distance grid
+//    (ClearanceField) is free without any triangle test: the grid's
+//    distances are exact lower bounds, so this never changes an answer;
+//  - robot pairs whose bounding spheres are apart are skipped.
+// With margin > 0, contact means "closer than margin" (FCL distance queries
+// where the clearance test cannot decide).
+
+#include <memory>
+
+#include "nncd/collision/checker.hpp"
+#include "nncd/collision/scene.hpp"
+
+namespace nncd {
+
+class FclChecker final : public Checker {
+ public:
+  /// Throws InputError when a robot has no triangles.
+  explicit FclChecker(const Scene& scene, const CheckerOptions& options = {});
+  ~FclChecker() override;
+  FclChecker(const FclChecker&) = delete;
+  FclChecker& operator=(const FclChecker&) = delete;
+
+  std::string name() const override { return "fcl"; }
+  int state_size() const override;
+  bool valid(const double* state) override;
+
+  /// Seconds spent building the models and the clearance field.
+  double setup_seconds() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace nncd
