@@ -39,8 +39,9 @@ class FclChecker final : public Checker {
   /// Seconds spent building the models and the clearance field.
   double setup_seconds() const;
 
+  struct Impl;  // one per bounding-volume type, in fcl_checker.cpp
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,0 +1,112 @@
+#pragma once
+// LP, the local planner: a motion a -> b is valid when every state checked
+// along it is. States are checked at a spacing of STEP (an absolute length)
+// or of a resolution (a fraction of the space's extent, OMPL's
+// longest-valid-segment fraction, default 0.01), in the order of OMPL's
+// DiscreteMotionValidator: `a` is assumed valid, `b` is checked first, then
+// the interior states i/n by bisection (the middle of the whole, then the
+// middles of the halves, breadth first), stopping at the first invalid one.
+// Every CD call made here is counted as CD inside LP; the caller may label
+// motions (RRT*'s LP-A on extension, LP-B on rewiring) to count them apart.
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "nncd/space/space.hpp"
+
+namespace nncd {
+
+/// How far apart the checked states of a motion may be.
+struct MotionSpacing {
+  enum class Mode { kResolution, kStep };
+  Mode mode = Mode::kResolution;
+  double value = 0.01;
+
+  static MotionSpacing resolution(double fraction_of_extent) { return {Mode::kResolution, fraction_of_extent}; }
+  static MotionSpacing step(double length) { return {Mode::kStep, length}; }
+
+  /// The longest segment between checked states in a space of this extent.
+  double segment_length(double extent) const { return mode == Mode::kStep ? value : value * extent; }
+};
+
+/// Who asked for a motion (RRT*: extension is LP-A, rewiring LP-B).
+enum class MotionLabel : int { kPlain = 0, kA = 1, kB = 2 };
+
+struct MotionStats {
+  std::array<std::uint64_t, 3> motions{};   // valid_motion() calls, by label
+  std::array<std::uint64_t, 3> invalid{};   // ... that answered false
+  std::array<std::uint64_t, 3> cd_calls{};  // CD calls inside LP, by label
+
+  std::uint64_t total_motions() const { return motions[0] + motions[1] + motions[2]; }
+  std::uint64_t total_cd_calls() const { return cd_calls[0] + cd_calls[1] + cd_calls[2]; }
+};
+
+/// C is any checker with bool valid(const double*) (a concrete final
+/// checker type inlines; Checker& works too).
+template <Space S, class C>
+class DiscreteMotionValidator {
+ public:
+  DiscreteMotionValidator(const S& space, C& checker, MotionSpacing spacing)
+      : space_(space), checker_(checker), segment_(spacing.segment_length(space.extent())),
+        scratch_(static_cast<std::size_t>(space.state_size())) {
+    if (!(segment_ > 0.0) || !std::isfinite(segment_))
+      throw std::invalid_argument("DiscreteMotionValidator: the spacing must be a positive length");
+  }
+
+  double segment_length() const { return segment_; }
+
+  /// OMPL's validSegmentCount: ceil(distance / segment length); 0 when a == b.
+  int segment_count(const double* a, const double* b) const {
+    const double n = std::ceil(space_.distance(a, b) / segment_);
+    if (!(n < 1e9)) throw std::invalid_argument("DiscreteMotionValidator: motion needs too many checks");
+    return static_cast<int>(n);
+  }
+
+  /// Whether a -> b is valid, assuming `a` is.
+  bool valid_motion(const double* a, const double* b, MotionLabel label = MotionLabel::kPlain) {
+    const auto l = static_cast<std::size_t>(label);
+    ++stats_.motions[l];
+    const int n = segment_count(a, b);
+    bool ok = check(b, l);
+    if (ok && n >= 2) {
+      // Breadth-first bisection of [1, n - 1]; the queue is reused, so it
+      // allocates only when a motion longer than any before it arrives.
+      queue_.clear();
+      queue_.push_back({1, n - 1});
+      for (std::size_t head = 0; head < queue_.size(); ++head) {
+        const auto [lo, hi] = queue_[head];
+        const int mid = (lo + hi) / 2;
+        space_.interpolate(a, b, static_cast<double>(mid) / n, scratch_.data());
+        if (!check(scratch_.data(), l)) {
+          ok = false;
+          break;
+        }
+        if (lo < mid) queue_.push_back({lo, mid - 1});
+        if (hi > mid) queue_.push_back({mid + 1, hi});
+      }
+    }
+    if (!ok) ++stats_.invalid[l];
+    return ok;
+  }
+
+  const MotionStats& stats() const { return stats_; }
+  void reset_stats() { stats_ = MotionStats{}; }
+
+ private:
+  bool check(const double* state, std::size_t label) {
+    ++stats_.cd_calls[label];
+    return checker_.valid(state);
+  }
+
+  const S& space_;
+  C& checker_;
+  double segment_;
+  std::vector<double> scratch_;
+  std::vector<std::array<int, 2>> queue_;
+  MotionStats stats_;
+};
+
+}  // namespace nncd

@@ -1,0 +1,232 @@
+// nncd's FCL checker: the clearance field never over-estimates, the sphere
+// trees cover their bodies, and valid() answers exactly what FCL called the
+// OMPL.app way answers, on every pose, for every bounding volume, with and
+// without the clearance test; margins, errors, counters, no allocation.
+
+#include <gtest/gtest.h>
+
+
+#include "nncd/collision/clearance_field.hpp"
+#include "nncd/collision/fcl_checker.hpp"
+#include "nncd/collision/sphere_tree.hpp"
+#include "nncd/core/error.hpp"
+#include "allocation_counter.hpp"
+#include "peers/omplapp_fcl.hpp"
+#include "scene_fixtures.hpp"
+
+namespace nncd {
+namespace {
+
+double brute_distance(const TriangleMesh& mesh, const Vec3& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& t : mesh.triangles)
+    best = std::min(best, point_triangle_distance(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]));
+  return best;
+}
+
+TEST(PointTriangleDistance, MatchesDenseSamplingOfTheTriangle) {
+  Rng rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    Vec3 v[3];
+    for (auto& x : v) x = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    if (trial % 10 == 0) v[2] = v[0] + 0.5 * (v[1] - v[0]);  // degenerate: a segment
+    const Vec3 p(rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-2, 2));
+    const double d = point_triangle_distance(p, v[0], v[1], v[2]);
+    double sampled = std::numeric_limits<double>::infinity();
+    const int n = 300;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        const double a = double(i) / n, b = double(j) / n;
+        sampled = std::min(sampled, (p - (v[0] + a * (v[1] - v[0]) + b * (v[2] - v[0]))).norm());
+      }
+    EXPECT_LE(d, sampled + 1e-12) << trial;
+    EXPECT_GE(d, sampled - 0.02) << trial;  // the sampling is 1/300 fine over sides <= 3.5
+  }
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(0.2, 0.2, 3), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), 3.0);
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(-3, -4, 0), Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)), 5.0);
+}
+
+TEST(ClearanceField, NeverExceedsTheDistanceAndIsTightWithinTheCap) {
+  const Scene scene = test::spatial_scene(1, 12, 5);
+  const TriangleMesh& world = scene.obstacles.mesh;
+  const Eigen::AlignedBox3d region(Vec3::Constant(-1), Vec3::Constant(11));
+  const ClearanceField field(world, region, 40, 1.5);
+  Rng rng(8);
+  int tight = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p(rng.uniform(-2, 12), rng.uniform(-2, 12), rng.uniform(-2, 12));
+    const double truth = brute_distance(world, p);
+    const double bound = field.lower_bound(p);
+    ASSERT_LE(bound, truth) << p.transpose();
+    // Inside the grid and below the cap the bound loses at most twice the
+    // distance to the nearest vertex.
+    if (region.contains(p) && truth < 1.5 - 2 * field.spacing()) {
+      EXPECT_GE(bound, truth - std::sqrt(3.0) * field.spacing() - 1e-6);
+      ++tight;
+    }
+  }
+  EXPECT_GT(tight, 300);
+  EXPECT_EQ(ClearanceField().lower_bound(Vec3::Zero()), 0.0);
+  EXPECT_GT(ClearanceField(TriangleMesh{}, region, 10, 1.0).lower_bound(Vec3::Zero()), 1e100);
+}
+
+// Whether some root-to-leaf path below `at` has spheres that all hold p.
+bool covered(const SphereTree& tree, std::uint32_t at, const Vec3& p) {
+  const SphereNode& n = tree.node(at);
+  if ((p - n.centre).norm() > n.radius) return false;
+  if (n.child_count == 0) return true;
+  for (std::uint32_t c = 0; c < n.child_count; ++c)
+    if (covered(tree, n.first_child + c, p)) return true;
+  return false;
+}
+
+// Every point of every triangle is in the root sphere and in the spheres of
+// a whole path down to a leaf (what clearing a body by its leaves needs).
+TEST(SphereTree, CoversEverySurfacePoint) {
+  Rng rng(4);
+  for (const TriangleMesh& body : {test::blob_mesh(rng, 1.0), box_mesh(Vec3(-1, -0.5, 0), Vec3(1, 0.5, 0)),
+                                   test::spatial_scene(2, 0, 1).robots[1].mesh}) {
+    const SphereTree tree(body, 4);
+    ASSERT_FALSE(tree.empty());
+    EXPECT_GT(tree.size(), 8u);
+    for (const auto& t : body.triangles)
+      for (int s = 0; s < 40; ++s) {
+        double a = rng.uniform01(), b = rng.uniform01();
+        if (a + b > 1) a = 1 - a, b = 1 - b;
+        const Vec3 p = body.vertices[t[0]] + a * (body.vertices[t[1]] - body.vertices[t[0]]) +
+                       b * (body.vertices[t[2]] - body.vertices[t[0]]);
+        ASSERT_LE((p - tree.root().centre).norm(), tree.root().radius);
+        ASSERT_TRUE(covered(tree, 0, p)) << "point " << p.transpose() << " has no leaf sphere holding it";
+      }
+  }
+}
+
+struct SceneCase {
+  const char* name;
+  Scene scene;
+};
+
+std::vector<SceneCase> scene_cases() {
+  return {{"spatial_1_robot", test::spatial_scene(1, 30, 11)},
+          {"spatial_3_robots", test::spatial_scene(3, 20, 12)},
+          {"planar_4_robots", test::planar_scene(4, 25, 13)},
+          {"planar_empty_world", test::planar_scene(3, 0, 14)}};
+}
+
+// The contract: the same answer as FCL called the OMPL.app way, on every
+// pose; the clearance test must have cleared some poses, and the poses must
+// include free and colliding ones.
+TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
+  for (auto& [name, scene] : scene_cases()) {
+    peers::OmplAppFclChecker peer(scene);
+    FclChecker checker(scene);
+    CheckerOptions no_field;
+    no_field.clearance_field = false;
+    FclChecker plain(scene, no_field);
+    const std::vector<double> poses = test::random_poses(scene, 3000, 21);
+    int valid = 0;
+    for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) {
+      const bool expected = peer.valid(&poses[i]);
+      ASSERT_EQ(checker.valid(&poses[i]), expected) << name << " pose " << i / scene.state_size();
+      ASSERT_EQ(plain.valid(&poses[i]), expected) << name << " pose " << i / scene.state_size();
+      valid += expected;
+    }
+    EXPECT_GT(valid, 100) << name;
+    EXPECT_LT(valid, 2900) << name;
+    if (!scene.obstacles.mesh.empty()) {
+      EXPECT_GT(checker.stats().certified_free, 300u) << name;
+      EXPECT_LT(checker.stats().narrow_phase, plain.stats().narrow_phase) << name;
+    }
+    EXPECT_LT(checker.stats().narrow_phase, peer.stats().narrow_phase) << name;
+    EXPECT_EQ(checker.stats().calls, 3000u);
+    EXPECT_EQ(checker.stats().out_of_bounds, peer.stats().out_of_bounds);
+    EXPECT_GT(checker.stats().out_of_bounds, 0u);
+    EXPECT_EQ(checker.stats().invalid, static_cast<std::uint64_t>(3000 - valid));
+  }
+}
+
+TEST(FclChecker, EveryBoundingVolumeGivesTheSameAnswers) {
+  const Scene scene = test::spatial_scene(2, 20, 31);
+  FclChecker reference(scene);
+  const std::vector<double> poses = test::random_poses(scene, 1000, 32);
+  for (BvKind bv : {BvKind::kOBB, BvKind::kRSS, BvKind::kKIOS, BvKind::kAABB}) {
+    CheckerOptions options;
+    options.bv = bv;
+    FclChecker other(scene, options);
+    for (std::size_t i = 0; i < poses.size(); i += scene.state_size())
+      ASSERT_EQ(other.valid(&poses[i]), reference.valid(&poses[i])) << bv_kind_name(bv) << " pose " << i;
+  }
+}
+
+// A 1 x 1 x 1 box robot at the origin, a wall at x in [2, 3]: the gap from
+// the robot (x up to 0.5) to the wall is 1.5 + dx.
+TEST(FclChecker, MarginIsTheDistanceBelowWhichRobotsCollide) {
+  Scene scene;
+  scene.bounds = Eigen::AlignedBox3d(Vec3::Constant(-10), Vec3::Constant(10));
+  scene.obstacles.add_box(Vec3(2, -5, -5), Vec3(3, 5, 5));
+  Geometry robot;
+  robot.add_box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
+  scene.robots = {robot, robot};
+  const double state[14] = {0, 0, 0, 0, 0, 0, 1, -3, 0, 0, 0, 0, 0, 1};  // robots 2 apart: gap 2
+  for (bool field : {true, false}) {
+    for (BvKind bv : {BvKind::kOBBRSS, BvKind::kRSS, BvKind::kKIOS}) {
+      auto check = [&](double margin) {
+        CheckerOptions options;
+        options.margin = margin;
+        options.bv = bv;
+        options.clearance_field = field;
+        FclChecker checker(scene, options);
+        return checker.valid(state);
+      };
+      EXPECT_TRUE(check(0.0));
+      EXPECT_TRUE(check(0.99));   // robot-robot gap 2 > 2 x 0.99, wall gap 1.5
+      EXPECT_FALSE(check(1.01));  // robot-robot: 2 < 2.02
+      scene.robots.pop_back();
+      EXPECT_TRUE(check(1.49));
+      EXPECT_FALSE(check(1.51));
+      scene.robots.push_back(robot);
+    }
+  }
+  CheckerOptions obb;
+  obb.bv = BvKind::kOBB;
+  obb.margin = 0.1;
+  EXPECT_THROW(FclChecker(scene, obb), InputError);
+}
+
+TEST(FclChecker, BoundsAreCheckedFirstAndCounted) {
+  const Scene scene = test::spatial_scene(1, 5, 41);
+  FclChecker checker(scene);
+  double state[7] = {5, 5, 10.0000001, 0, 0, 0, 1};
+  EXPECT_FALSE(checker.valid(state));
+  state[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(checker.valid(state));
+  EXPECT_EQ(checker.stats().out_of_bounds, 2u);
+  EXPECT_EQ(checker.stats().narrow_phase, 0u);
+  EXPECT_EQ(checker.stats().calls, 2u);
+  checker.reset_stats();
+  EXPECT_EQ(checker.stats().calls, 0u);
+}
+
+TEST(FclChecker, RejectsRobotsWithoutTriangles) {
+  Scene scene = test::spatial_scene(1, 3, 1);
+  scene.robots.emplace_back();
+  EXPECT_THROW(FclChecker{scene}, InputError);
+  EXPECT_EQ(parse_bv_kind("obbrss"), BvKind::kOBBRSS);
+  EXPECT_THROW(parse_bv_kind("sphere"), InputError);
+}
+
+TEST(FclChecker, ValidAllocatesNothing) {
+  const Scene scene = test::spatial_scene(3, 20, 51);
+  FclChecker checker(scene);
+  const std::vector<double> poses = test::random_poses(scene, 500, 52);
+  int valid = 0;
+  for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) valid += checker.valid(&poses[i]);  // warm up
+  const long allocations = test::allocations_during([&] {
+    for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) valid += checker.valid(&poses[i]);
+  });
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(valid, 0);
+}
+
+}  // namespace
+}  // namespace nncd
