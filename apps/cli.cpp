@@ -22,6 +22,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   int exit_code = 0;
   add_radius_command(app, out, exit_code);
   add_nn_command(app, out, exit_code);
+  add_collide_command(app, out, exit_code);
+  add_scene_command(app, out, exit_code);
 
   if (!args.empty() && !args.front().empty() && args.front()[0] != '-') {
     std::string known;

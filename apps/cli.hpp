@@ -4,6 +4,9 @@
 //   nncd radius --space SPEC --n N [--eta E] [--free-measure M] [--r R]
 //   nncd nn --space SPEC [--backend B] --data FILE [--queries FILE]
 //           (--nearest | --k K | --r R | --all-pairs R) [--format csv|json]
+//   nncd collide (--problem FILE.cfg | --scenario SPEC) --poses FILE
+//           [--checker fcl|box|ccd_gjk|ccd_mpr] [--bv BV] [--margin M]
+//   nncd scene (--problem FILE.cfg | --scenario SPEC) [--out FILE.obj] | --list
 //
 // Exit codes: 0 success, 2 bad arguments or input (one line on `err` that
 // names the argument and what was expected), 1 an internal failure.
@@ -25,5 +28,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
 /// stores its exit code.
 void add_radius_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_nn_command(CLI::App& parent, std::ostream& out, int& exit_code);
+void add_collide_command(CLI::App& parent, std::ostream& out, int& exit_code);
+void add_scene_command(CLI::App& parent, std::ostream& out, int& exit_code);
 
 }  // namespace nncd::cli

@@ -5,9 +5,10 @@ if(NOT NNCD_HAVE_OMPL)
 endif()
 
 # One binary, one file per area; families are named Area/Variant/arg:value.
-add_executable(bench bench_main.cpp bench_space.cpp bench_nn.cpp nn_backends.cpp)
+add_executable(bench bench_main.cpp bench_space.cpp bench_nn.cpp nn_backends.cpp bench_cd.cpp)
 target_include_directories(bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(bench PRIVATE nncd::volume nncd::nn_factory benchmark::benchmark nncd_ompl_imported)
+target_link_libraries(bench PRIVATE nncd::volume nncd::nn_factory nncd::scenario nncd::local fcl benchmark::benchmark
+                      nncd_ompl_imported)
 nncd_target_defaults(bench)
 if(NNCD_NATIVE)
   target_compile_options(bench PRIVATE -march=native)

@@ -14,3 +14,4 @@ endfunction()
 
 nncd_fuzzer(fuzz_space_spec nncd::space)
 nncd_fuzzer(fuzz_state_csv nncd::io)
+nncd_fuzzer(fuzz_omplapp_cfg nncd::io)

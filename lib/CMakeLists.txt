@@ -38,8 +38,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 add_library(nncd_collision STATIC
   src/mesh.cpp src/geometry.cpp src/scene.cpp
-  src/clearance_field.cpp src/fcl_checker.cpp
-  src/ccd_checker.cpp src/box_checker.cpp src/hypercube_checker.cpp)
+  src/clearance_field.cpp src/sphere_tree.cpp src/fcl_checker.cpp
+  src/ccd_checker.cpp src/box_checker.cpp src/hypercube_checker.cpp src/checker.cpp)
 target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl ccd)
 nncd_target_defaults(nncd_collision)
 

@@ -37,3 +37,21 @@ target_link_libraries(test_nn_random_grid PRIVATE nncd::nn_factory nncd::volume)
 
 nncd_test(test_nn_cgal_kd test_nn_cgal_kd.cpp)
 target_link_libraries(test_nn_cgal_kd PRIVATE nncd::nn_factory nncd::volume)
+
+nncd_test(test_fcl_checker test_fcl_checker.cpp alloc_counter.cpp)
+target_include_directories(test_fcl_checker PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+target_link_libraries(test_fcl_checker PRIVATE nncd::collision fcl)
+
+nncd_test(test_local test_local.cpp)
+target_link_libraries(test_local PRIVATE nncd::local)
+
+nncd_test(test_collision test_collision.cpp alloc_counter.cpp)
+target_link_libraries(test_collision PRIVATE nncd::collision)
+
+nncd_test(test_io test_io.cpp test_omplapp.cpp)
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)  # the OMPL.app-style FCL peer
+target_link_libraries(test_io PRIVATE nncd::io nncd::scenario fcl)
+target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+nncd_test(test_scenario test_scenario.cpp)
+target_link_libraries(test_scenario PRIVATE nncd::scenario)

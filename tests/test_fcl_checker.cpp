@@ -10,7 +10,7 @@
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
-#include "allocation_counter.hpp"
+#include "alloc_counter.hpp"
 #include "peers/omplapp_fcl.hpp"
 #include "scene_fixtures.hpp"
 
@@ -70,6 +70,40 @@ TEST(ClearanceField, NeverExceedsTheDistanceAndIsTightWithinTheCap) {
   EXPECT_GT(ClearanceField(TriangleMesh{}, region, 10, 1.0).lower_bound(Vec3::Zero()), 1e100);
 }
 
+// side() answers only what is true: inside a closed part (a box here) or
+// outside all of them; it answers for most points away from the surfaces.
+TEST(ClearanceField, SideIsSureWhenItAnswers) {
+  Rng rng(9);
+  Geometry world;
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (int i = 0; i < 15; ++i) {
+    const Vec3 c(rng.uniform(0, 10), rng.uniform(0, 10), rng.uniform(0, 10));
+    const Vec3 half(rng.uniform(0.3, 2), rng.uniform(0.3, 2), rng.uniform(0.3, 2));
+    world.add_box(c - half, c + half);  // some overlap: the union is what counts
+    boxes.emplace_back(c - half, c + half);
+  }
+  TriangleMesh open_sheet;  // not closed: distance only, no inside
+  open_sheet.vertices = {Vec3(0, 0, 5), Vec3(10, 0, 5), Vec3(0, 10, 5)};
+  open_sheet.triangles = {{0, 1, 2}};
+  world.add_mesh(open_sheet);
+  const ClearanceField field(world.mesh, Eigen::AlignedBox3d(Vec3::Constant(-1), Vec3::Constant(11)), 40, 2.0);
+  ASSERT_TRUE(field.has_solids());
+  int answered = 0, inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Vec3 p(rng.uniform(-1, 11), rng.uniform(-1, 11), rng.uniform(-1, 11));
+    bool truth = false;
+    for (const auto& b : boxes) truth = truth || b.contains(p);
+    const ClearanceField::Side side = field.side(p);
+    if (side == ClearanceField::Side::kUnknown) continue;
+    ++answered;
+    inside += side == ClearanceField::Side::kInside;
+    ASSERT_EQ(side == ClearanceField::Side::kInside, truth) << p.transpose();
+  }
+  EXPECT_GT(answered, 15000);
+  EXPECT_GT(inside, 1000);
+  EXPECT_FALSE(ClearanceField(open_sheet, Eigen::AlignedBox3d(Vec3::Zero(), Vec3::Constant(10)), 10, 1.0).has_solids());
+}
+
 // Whether some root-to-leaf path below `at` has spheres that all hold p.
 bool covered(const SphereTree& tree, std::uint32_t at, const Vec3& p) {
   const SphereNode& n = tree.node(at);
@@ -89,6 +123,15 @@ TEST(SphereTree, CoversEverySurfacePoint) {
     const SphereTree tree(body, 4);
     ASSERT_FALSE(tree.empty());
     EXPECT_GT(tree.size(), 8u);
+    // A node that says it holds a surface point does.
+    int touching = 0;
+    for (std::uint32_t i = 0; i < tree.size(); ++i) {
+      const SphereNode& n = tree.node(i);
+      if (!n.touches_surface) continue;
+      ++touching;
+      EXPECT_LE(brute_distance(body, n.centre), n.radius) << i;
+    }
+    EXPECT_GT(touching, static_cast<int>(tree.size()) / 4);
     for (const auto& t : body.triangles)
       for (int s = 0; s < 40; ++s) {
         double a = rng.uniform01(), b = rng.uniform01();
@@ -135,6 +178,7 @@ TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
     EXPECT_LT(valid, 2900) << name;
     if (!scene.obstacles.mesh.empty()) {
       EXPECT_GT(checker.stats().certified_free, 300u) << name;
+      EXPECT_GT(checker.stats().certified_contact, 100u) << name;
       EXPECT_LT(checker.stats().narrow_phase, plain.stats().narrow_phase) << name;
     }
     EXPECT_LT(checker.stats().narrow_phase, peer.stats().narrow_phase) << name;
@@ -221,10 +265,9 @@ TEST(FclChecker, ValidAllocatesNothing) {
   const std::vector<double> poses = test::random_poses(scene, 500, 52);
   int valid = 0;
   for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) valid += checker.valid(&poses[i]);  // warm up
-  const long allocations = test::allocations_during([&] {
-    for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) valid += checker.valid(&poses[i]);
-  });
-  EXPECT_EQ(allocations, 0);
+  const auto before = test::allocation_count();
+  for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) valid += checker.valid(&poses[i]);
+  EXPECT_EQ(test::allocation_count(), before);
   EXPECT_GT(valid, 0);
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace nncd {
 
@@ -52,6 +53,121 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
   return (p - (a + v * ab + w * ac)).norm();
 }
 
+int mesh_components(const TriangleMesh& mesh, std::vector<int>& component) {
+  std::vector<std::uint32_t> parent(mesh.vertices.size());
+  for (std::uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](std::uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const auto& t : mesh.triangles) {
+    parent[find(t[1])] = find(t[0]);
+    parent[find(t[2])] = find(t[0]);
+  }
+  std::vector<int> label(mesh.vertices.size(), -1);
+  int count = 0;
+  component.assign(mesh.triangles.size(), 0);
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const std::uint32_t root = find(mesh.triangles[i][0]);
+    if (label[root] < 0) label[root] = count++;
+    component[i] = label[root];
+  }
+  return count;
+}
+
+bool component_is_closed(const TriangleMesh& mesh, const std::vector<int>& component, int which) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    if (component[i] != which) continue;
+    const auto& t = mesh.triangles[i];
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      if (a == b) return false;  // a degenerate triangle
+      edges.emplace_back(std::min(a, b), std::max(a, b));
+    }
+  }
+  if (edges.empty()) return false;
+  std::sort(edges.begin(), edges.end());
+  for (std::size_t i = 0; i < edges.size();) {
+    std::size_t j = i;
+    while (j < edges.size() && edges[j] == edges[i]) ++j;
+    if (j - i != 2) return false;
+    i = j;
+  }
+  return true;
+}
+
+namespace {
+
+// Marks the grid vertices inside each closed component by the parity of the
+// crossings of lines along x (each line nudged off the grid by an
+// irrational fraction of a cell, so that it meets no edge or vertex of the
+// mesh exactly; the nudge matters only within that distance of the surface,
+// where the field never answers a side).
+std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& origin, double spacing,
+                                      const int dims[3], bool& any_closed) {
+  std::vector<int> component;
+  const int components = mesh_components(world, component);
+  std::vector<bool> closed(static_cast<std::size_t>(components));
+  any_closed = false;
+  for (int c = 0; c < components; ++c) {
+    closed[c] = component_is_closed(world, component, c);
+    any_closed = any_closed || closed[c];
+  }
+  const std::size_t total = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<bool> inside(total, false);
+  if (!any_closed) return inside;
+
+  const double dy = spacing * 1.2345678e-6 * std::numbers::sqrt2, dz = spacing * 0.8765432e-6 * std::numbers::pi;
+  // Crossings per line: (x, component).
+  std::vector<std::vector<std::pair<double, int>>> crossings(static_cast<std::size_t>(dims[1]) * dims[2]);
+  for (std::size_t i = 0; i < world.triangles.size(); ++i) {
+    if (!closed[component[i]]) continue;
+    const auto& t = world.triangles[i];
+    const Vec3 &a = world.vertices[t[0]], &b = world.vertices[t[1]], &c = world.vertices[t[2]];
+    const double det = (b.y() - a.y()) * (c.z() - a.z()) - (c.y() - a.y()) * (b.z() - a.z());
+    if (det == 0.0) continue;  // parallel to x: a line along x never crosses it
+    const double ylo = std::min({a.y(), b.y(), c.y()}), yhi = std::max({a.y(), b.y(), c.y()});
+    const double zlo = std::min({a.z(), b.z(), c.z()}), zhi = std::max({a.z(), b.z(), c.z()});
+    const int j0 = std::max(0, static_cast<int>(std::floor((ylo - origin.y() - dy) / spacing)));
+    const int j1 = std::min(dims[1] - 1, static_cast<int>(std::ceil((yhi - origin.y() - dy) / spacing)));
+    const int k0 = std::max(0, static_cast<int>(std::floor((zlo - origin.z() - dz) / spacing)));
+    const int k1 = std::min(dims[2] - 1, static_cast<int>(std::ceil((zhi - origin.z() - dz) / spacing)));
+    for (int k = k0; k <= k1; ++k)
+      for (int j = j0; j <= j1; ++j) {
+        const double y = origin.y() + j * spacing + dy, z = origin.z() + k * spacing + dz;
+        // Barycentric coordinates of (y, z) in the projected triangle.
+        const double u = ((y - a.y()) * (c.z() - a.z()) - (c.y() - a.y()) * (z - a.z())) / det;
+        const double v = ((b.y() - a.y()) * (z - a.z()) - (y - a.y()) * (b.z() - a.z())) / det;
+        if (u < 0.0 || v < 0.0 || u + v > 1.0) continue;
+        const double x = a.x() + u * (b.x() - a.x()) + v * (c.x() - a.x());
+        crossings[static_cast<std::size_t>(k) * dims[1] + j].emplace_back(x, component[i]);
+      }
+  }
+  std::vector<int> parity(static_cast<std::size_t>(components));
+  for (int k = 0; k < dims[2]; ++k)
+    for (int j = 0; j < dims[1]; ++j) {
+      auto& line = crossings[static_cast<std::size_t>(k) * dims[1] + j];
+      if (line.empty()) continue;
+      std::sort(line.begin(), line.end());
+      std::fill(parity.begin(), parity.end(), 0);
+      int odd = 0;  // components the line is inside of
+      std::size_t next = 0;
+      for (int i = 0; i < dims[0]; ++i) {
+        const double x = origin.x() + i * spacing;
+        for (; next < line.size() && line[next].first < x; ++next) {
+          int& p = parity[line[next].second];
+          odd += p ? -1 : 1;
+          p ^= 1;
+        }
+        inside[(static_cast<std::size_t>(k) * dims[1] + j) * dims[0] + i] = odd > 0;
+      }
+    }
+  return inside;
+}
+
+}  // namespace
+
 ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells,
                                double cap) {
   if (world.empty()) {
@@ -88,15 +204,17 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
           slot = std::min(slot, point_triangle_distance(g, a, b, c));
         }
   }
+  const std::vector<bool> inside = inside_closed_parts(world, origin_, spacing_, dims_, has_solids_);
   values_.resize(total);
   for (std::size_t i = 0; i < total; ++i) {
     float f = static_cast<float>(exact[i]);
     if (static_cast<double>(f) > exact[i]) f = std::nextafter(f, 0.0f);
-    values_[i] = f;
+    values_[i] = inside[i] ? -f : f;
   }
   // Rounding in the distances, the vertex positions and the caller's
   // transforms is relative to the size of the scene; this absorbs it.
-  slack_ = 1e-9 * (region.diagonal().norm() + region.min().norm() + region.max().norm());
+  // The nudge of the parity lines is the other (see inside_closed_parts).
+  slack_ = 1e-9 * (region.diagonal().norm() + region.min().norm() + region.max().norm()) + 4e-6 * spacing_;
 }
 
 }  // namespace nncd

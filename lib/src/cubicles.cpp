@@ -1,1 +1,166 @@
-// placeholder: being written
+// 3D cubicles (paper Sec. 4.3-5.3, Fig. 2c): an office floor of six sections
+// (3 x 2, each 10 x 8 x 3) behind walls with doorways, each section a slalom
+// of cubicle partitions with desks, and l L-shaped robots (SE(3)^l, d = 6l),
+// robot i crossing section i from its west bay to its east bay.
+//
+// The world does not depend on l (the paper varies l on one office), so m
+// grows by the robots' 24 triangles each. Within a section (local frame,
+// origin at its south-west corner) three partitions, 2 m high, stand at
+// x = 2.5, 5 and 7.5, each leaving a 1.6 m gap at alternate ends (north,
+// south, north), so the way along the floor is a slalom; a beam under the
+// ceiling above each partition leaves a 0.5 m slot over it, a narrow passage
+// that a robot lying flat can take instead. A desk (top and pedestal) stands
+// in each bay away from the slalom's path. Doorways between sections sit off
+// the robots' paths: robots can meet, but rarely need to.
+//
+// Everything is a box (the box, libccd and FCL checkers all apply). The
+// straight line from start to goal runs through the first partition.
+
+#include <stdexcept>
+#include <string>
+
+#include "nncd/core/error.hpp"
+#include "nncd/scenario/scenario.hpp"
+
+namespace nncd {
+namespace {
+
+constexpr double kWidth = 10.0, kDepth = 8.0, kHeight = 3.0;  // one section
+constexpr int kColumns = 3, kRows = 2;
+constexpr double kWall = 0.2;  // wall thickness
+constexpr double kDoorWidth = 1.2, kDoorHeight = 2.2;
+constexpr double kPartition = 0.06;  // partition thickness
+constexpr double kPartitionHeight = 2.0, kBeamBottom = 2.5, kBeamWidth = 0.3;
+constexpr double kPartitionGap = 1.6;
+static_assert(CubiclesParams::kMaxRobots <= kColumns * kRows);
+
+void add(Geometry& g, const Vec3& origin, double x0, double y0, double z0, double x1, double y1, double z1) {
+  g.add_box(origin + Vec3(x0, y0, z0), origin + Vec3(x1, y1, z1));
+}
+
+// The walls of the floor: outer walls, floor and ceiling slabs, and the
+// walls between sections with one doorway (and its lintel) each.
+void add_walls(Geometry& g) {
+  const double w = kColumns * kWidth, h = kRows * kDepth, t = kWall;
+  const Vec3 o = Vec3::Zero();
+  add(g, o, -t, -t, 0, w + t, 0, kHeight);                // south
+  add(g, o, -t, h, 0, w + t, h + t, kHeight);             // north
+  add(g, o, -t, 0, 0, 0, h, kHeight);                     // west
+  add(g, o, w, 0, 0, w + t, h, kHeight);                  // east
+  add(g, o, -t, -t, -t, w + t, h + t, 0);                 // floor
+  add(g, o, -t, -t, kHeight, w + t, h + t, kHeight + t);  // ceiling
+  // North-south walls between columns; the doorway near each row's south end.
+  for (int c = 1; c < kColumns; ++c)
+    for (int r = 0; r < kRows; ++r) {
+      const double x = c * kWidth, y = r * kDepth, d0 = y + 0.6, d1 = d0 + kDoorWidth;
+      add(g, o, x - t / 2, y, 0, x + t / 2, d0, kHeight);
+      add(g, o, x - t / 2, d1, 0, x + t / 2, y + kDepth, kHeight);
+      add(g, o, x - t / 2, d0, kDoorHeight, x + t / 2, d1, kHeight);
+    }
+  // East-west walls between rows; the doorway in each column's second bay.
+  for (int r = 1; r < kRows; ++r)
+    for (int c = 0; c < kColumns; ++c) {
+      const double y = r * kDepth, x = c * kWidth, d0 = x + 3.6, d1 = d0 + kDoorWidth;
+      add(g, o, x, y - t / 2, 0, d0, y + t / 2, kHeight);
+      add(g, o, d1, y - t / 2, 0, x + kWidth, y + t / 2, kHeight);
+      add(g, o, d0, y - t / 2, kDoorHeight, d1, y + t / 2, kHeight);
+    }
+}
+
+void add_desk(Geometry& g, const Vec3& o, double x0, double y0, double x1, double y1) {
+  add(g, o, x0, y0, 0.72, x1, y1, 0.76);                    // top
+  add(g, o, x0, y0, 0.0, x0 + 0.45 * (x1 - x0), y1, 0.72);  // pedestal under one end
+}
+
+// The partitions, beams and desks of the section whose south-west corner is `o`.
+void add_section(Geometry& g, const Vec3& o) {
+  const double xs[3] = {2.5, 5.0, 7.5};
+  for (int i = 0; i < 3; ++i) {
+    const bool gap_north = i != 1;
+    const double y0 = gap_north ? 0.0 : kPartitionGap, y1 = gap_north ? kDepth - kPartitionGap : kDepth;
+    add(g, o, xs[i] - kPartition / 2, y0, 0, xs[i] + kPartition / 2, y1, kPartitionHeight);
+    add(g, o, xs[i] - kBeamWidth / 2, 0, kBeamBottom, xs[i] + kBeamWidth / 2, kDepth, kHeight);
+  }
+  add_desk(g, o, 0.1, 0.5, 0.8, 2.0);    // west bay, south, against the wall
+  add_desk(g, o, 2.56, 0.5, 3.26, 2.0);  // second bay, against partition 1's closed side
+  add_desk(g, o, 5.06, 5.5, 5.76, 7.0);  // third bay, against partition 2's closed side
+  add_desk(g, o, 9.2, 5.5, 9.9, 7.0);    // east bay, north, against the wall
+}
+
+// The L: a 1.0 m arm along x and a 0.6 m arm along y at its west end, both
+// 0.25 m square in section; the frame origin is on the long arm's axis.
+Geometry l_robot() {
+  Geometry g;
+  g.add_box(Vec3(-0.4, -0.125, -0.125), Vec3(0.6, 0.125, 0.125));
+  g.add_box(Vec3(-0.4, 0.125, -0.125), Vec3(-0.15, 0.725, 0.125));
+  return g;
+}
+
+Eigen::AlignedBox3d placed_box(const Box& b, const Eigen::Isometry3d& pose) {
+  Eigen::AlignedBox3d out;
+  for (int i = 0; i < 8; ++i)
+    out.extend(pose * Vec3(i & 1 ? b.upper.x() : b.lower.x(), i & 2 ? b.upper.y() : b.lower.y(),
+                           i & 4 ? b.upper.z() : b.lower.z()));
+  return out;
+}
+
+bool apart(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double clearance) {
+  for (int i = 0; i < 3; ++i)
+    if (a.min()[i] > b.max()[i] + clearance || b.min()[i] > a.max()[i] + clearance) return true;
+  return false;
+}
+
+// Start and goal are free by construction; this says so independently of
+// any checker (a failure is a bug here, not bad input). The poses are
+// axis-aligned, so the placed AABBs are the robot's boxes exactly.
+void require_clear(const Scene& scene, const std::vector<double>& state, const char* which) {
+  constexpr double kClearance = 0.1;
+  if (!scene.within_bounds(state.data())) throw std::logic_error(std::string("cubicles: ") + which + " out of bounds");
+  for (int r = 0; r < scene.robot_count(); ++r) {
+    const Eigen::Isometry3d pose = scene.robot_pose(state.data(), r);
+    for (const Box& b : scene.robots[r].boxes) {
+      const Eigen::AlignedBox3d placed = placed_box(b, pose);
+      for (const Box& o : scene.obstacles.boxes)
+        if (!apart(placed, Eigen::AlignedBox3d(o.lower, o.upper), kClearance))
+          throw std::logic_error(std::string("cubicles: ") + which + " of robot " + std::to_string(r) + " collides");
+      for (int q = r + 1; q < scene.robot_count(); ++q)
+        for (const Box& c : scene.robots[q].boxes)
+          if (!apart(placed, placed_box(c, scene.robot_pose(state.data(), q)), kClearance))
+            throw std::logic_error(std::string("cubicles: ") + which + " robots collide");
+    }
+  }
+}
+
+}  // namespace
+
+Problem make_cubicles(const CubiclesParams& params) {
+  if (params.robots < 1 || params.robots > CubiclesParams::kMaxRobots)
+    throw InputError("cubicles: robots=" + std::to_string(params.robots) + " is out of range; accepted: 1.." +
+                     std::to_string(CubiclesParams::kMaxRobots));
+  Scene scene;
+  scene.pose = PoseKind::kSpatial;
+  scene.bounds = Eigen::AlignedBox3d(Vec3::Zero(), Vec3(kColumns * kWidth, kRows * kDepth, kHeight));
+  add_walls(scene.obstacles);
+  for (int r = 0; r < kRows; ++r)
+    for (int c = 0; c < kColumns; ++c) add_section(scene.obstacles, Vec3(c * kWidth, r * kDepth, 0.0));
+
+  Problem problem;
+  problem.name = "cubicles:robots=" + std::to_string(params.robots);
+  for (int i = 0; i < params.robots; ++i) {
+    scene.robots.push_back(l_robot());
+    // Sections row by row; start in the west bay upright, goal in the east
+    // bay turned half a turn about z (quaternion (0, 0, 1, 0)).
+    const Vec3 o((i % kColumns) * kWidth, (i / kColumns) * kDepth, 0.0);
+    problem.start.insert(problem.start.end(), {o.x() + 1.2, o.y() + 4.0, 1.0, 0.0, 0.0, 0.0, 1.0});
+    problem.goal.insert(problem.goal.end(), {o.x() + 8.8, o.y() + 4.0, 1.0, 0.0, 0.0, 1.0, 0.0});
+  }
+  problem.space = scene.space_spec();
+  problem.lower = {scene.bounds.min().x(), scene.bounds.min().y(), scene.bounds.min().z()};
+  problem.upper = {scene.bounds.max().x(), scene.bounds.max().y(), scene.bounds.max().z()};
+  require_clear(scene, problem.start, "start");
+  require_clear(scene, problem.goal, "goal");
+  problem.scene = std::move(scene);
+  return problem;
+}
+
+}  // namespace nncd

@@ -3,11 +3,13 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
 #include <fcl/fcl.h>
 
+#include "aabb_tree.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
@@ -20,6 +22,52 @@ namespace {
 // leaves are a few percent of the body, shallow enough that a pose near an
 // obstacle gives up on the clearance test quickly.
 constexpr int kSphereTreeDepth = 4;
+
+// The world is cut into chunks of at most this many triangles, each its own
+// BVH under an AABB tree: a robot meets FCL only for the chunks its box
+// overlaps, and a small BVH is entered and left quickly.
+constexpr std::size_t kChunkTriangles = 48;
+
+// The clearance field's budget: 4M vertices, 16 MB.
+constexpr double kFieldVertices = 4e6;
+
+// Splits the triangles in [begin, end) at the median of their centroids
+// along the longest side, until each part is small enough.
+void split_chunks(const TriangleMesh& mesh, std::vector<std::uint32_t>& tris, std::size_t begin, std::size_t end,
+                  std::vector<TriangleMesh>& out) {
+  auto centroid = [&](std::uint32_t t) {
+    const auto& v = mesh.triangles[t];
+    return (mesh.vertices[v[0]] + mesh.vertices[v[1]] + mesh.vertices[v[2]]) / 3.0;
+  };
+  if (end - begin <= kChunkTriangles) {
+    TriangleMesh chunk;
+    std::vector<std::uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
+    for (std::size_t i = begin; i < end; ++i) {
+      std::array<std::uint32_t, 3> t{};
+      for (int k = 0; k < 3; ++k) {
+        std::uint32_t& slot = remap[mesh.triangles[tris[i]][k]];
+        if (slot == UINT32_MAX) {
+          slot = static_cast<std::uint32_t>(chunk.vertices.size());
+          chunk.vertices.push_back(mesh.vertices[mesh.triangles[tris[i]][k]]);
+        }
+        t[k] = slot;
+      }
+      chunk.triangles.push_back(t);
+    }
+    out.push_back(std::move(chunk));
+    return;
+  }
+  Eigen::AlignedBox3d box;
+  for (std::size_t i = begin; i < end; ++i) box.extend(centroid(tris[i]));
+  int axis = 0;
+  box.sizes().maxCoeff(&axis);
+  const std::size_t mid = begin + (end - begin) / 2;
+  std::nth_element(tris.begin() + static_cast<std::ptrdiff_t>(begin), tris.begin() + static_cast<std::ptrdiff_t>(mid),
+                   tris.begin() + static_cast<std::ptrdiff_t>(end),
+                   [&](std::uint32_t a, std::uint32_t b) { return centroid(a)[axis] < centroid(b)[axis]; });
+  split_chunks(mesh, tris, begin, mid, out);
+  split_chunks(mesh, tris, mid, end, out);
+}
 
 template <class BV>
 std::unique_ptr<fcl::BVHModel<BV>> make_model(const TriangleMesh& mesh) {
@@ -101,22 +149,57 @@ class FclImpl final : public FclChecker::Impl {
       trees_.emplace_back(mesh, kSphereTreeDepth);
       reach = std::max(reach, mesh.radius_about(Vec3::Zero()));
     }
-    if (!scene.obstacles.mesh.empty()) world_ = make_model<BV>(scene.obstacles.mesh);
+    if (!scene.obstacles.mesh.empty()) {
+      const TriangleMesh& world = scene.obstacles.mesh;
+      std::vector<std::uint32_t> tris(world.triangles.size());
+      for (std::uint32_t i = 0; i < tris.size(); ++i) tris[i] = i;
+      std::vector<TriangleMesh> chunks;
+      split_chunks(world, tris, 0, tris.size(), chunks);
+      std::vector<detail::Aabb> boxes;
+      for (const TriangleMesh& chunk : chunks) {
+        chunks_.push_back(make_model<BV>(chunk));
+        boxes.push_back(detail::Aabb::from(chunk.bounding_box()));
+      }
+      chunk_tree_.build(boxes);
+    }
+    for (const Geometry& robot : scene.robots) {
+      const Eigen::AlignedBox3d box = robot.mesh.bounding_box();
+      robot_centres_.push_back(box.center());
+      robot_halves_.push_back(0.5 * box.sizes());
+    }
     poses_.resize(scene.robots.size());
 
-    if (options.clearance_field && world_ && options.field_cells > 0) {
-      Eigen::AlignedBox3d region = scene.bounds;
-      if (scene.pose == PoseKind::kPlanar) {
-        region.min().z() = 0.0;
-        region.max().z() = 0.0;
+    if (options.clearance_field && !chunks_.empty()) {
+      // The grid covers every place a robot point can be; its cells are an
+      // eighth of the smallest robot (so a robot near an obstacle still has
+      // spheres the field can clear), coarser only past kFieldVertices.
+      double smallest = std::numeric_limits<double>::infinity();
+      Eigen::AlignedBox3d robot_z;
+      for (const Geometry& robot : scene.robots) {
+        smallest = std::min(smallest, robot.mesh.bounding_box().sizes().maxCoeff());
+        robot_z.extend(robot.mesh.bounding_box());
       }
-      const double longest = std::max(region.sizes().maxCoeff(), 2.0 * reach);
-      const double spacing = longest / options.field_cells;
+      Eigen::AlignedBox3d region = scene.bounds;
+      region.min().array() -= reach + margin_;
+      region.max().array() += reach + margin_;
+      if (scene.pose == PoseKind::kPlanar) {  // bodies stay at their own heights
+        region.min().z() = robot_z.min().z() - margin_;
+        region.max().z() = robot_z.max().z() + margin_;
+      }
+      double spacing = smallest / 12.0;
+      if (options.field_cells > 0) {
+        spacing = region.sizes().maxCoeff() / options.field_cells;
+      } else {
+        const Vec3 size = region.sizes().array() + 2.0 * spacing;
+        spacing = std::max(spacing, std::cbrt(size.prod() / kFieldVertices));
+      }
+      region.min().array() -= spacing;
+      region.max().array() += spacing;
       const double cap = std::min(reach + margin_, 6.0 * spacing) + 2.0 * spacing;
-      region.min().array() -= reach + margin_ + spacing;
-      region.max().array() += reach + margin_ + spacing;
-      field_ = ClearanceField(scene.obstacles.mesh, region, options.field_cells, cap);
+      const int cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
+      field_ = ClearanceField(scene.obstacles.mesh, region, cells, cap);
       use_field_ = true;
+      for (const Geometry& robot : scene.robots) parts_.push_back(surface_parts(robot.mesh));
     }
     request_.num_max_contacts = 1;
     request_.enable_contact = false;
@@ -132,14 +215,19 @@ class FclImpl final : public FclChecker::Impl {
     const int robots = frame_.robot_count();
     for (int r = 0; r < robots; ++r) poses_[r] = frame_.robot_pose(state, r);
 
-    if (world_) {
+    if (!chunks_.empty()) {
       for (int r = 0; r < robots; ++r) {
-        if (use_field_ && clears_world(r)) {
+        const Verdict verdict = use_field_ ? against_field(r) : Verdict::kUnknown;
+        if (verdict == Verdict::kFree) {
           ++stats.certified_free;
           continue;
         }
-        ++stats.narrow_phase;
-        if (in_contact(*robots_[r], poses_[r], *world_, kIdentity, margin_)) {
+        if (verdict == Verdict::kContact) {
+          ++stats.certified_contact;
+          ++stats.invalid;
+          return false;
+        }
+        if (touches_world(r, stats)) {
           ++stats.invalid;
           return false;
         }
@@ -160,21 +248,100 @@ class FclImpl final : public FclChecker::Impl {
   }
 
  private:
-  // Whether every sphere of robot r's tree down to some cleared node is
-  // farther from the world than its radius plus the margin.
-  bool clears_world(int r) {
-    const SphereTree& tree = trees_[r];
+  // FCL on the chunks of the world that robot r's box (grown by the
+  // margin) overlaps.
+  bool touches_world(int r, CheckStats& stats) {
     const Eigen::Isometry3d& pose = poses_[r];
-    std::array<std::uint32_t, 8 * kSphereTreeDepth + 2> stack;
-    std::size_t top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-      const SphereNode& node = tree.node(stack[--top]);
-      if (field_.lower_bound(pose * node.centre) > node.radius + margin_) continue;
-      if (node.child_count == 0) return false;
-      for (std::uint32_t c = 0; c < node.child_count; ++c) stack[top++] = node.first_child + c;
+    const Vec3 centre = pose * robot_centres_[r];
+    const Vec3 half = pose.linear().cwiseAbs() * robot_halves_[r];
+    detail::Aabb query = detail::Aabb::from(Eigen::AlignedBox3d(centre - half, centre + half));
+    query.inflate(margin_ + 1e-9 * (1.0 + centre.norm() + half.norm()));
+    return chunk_tree_.any_of_overlapping(query, [&](std::uint32_t c) {
+      ++stats.narrow_phase;
+      return in_contact(*robots_[r], pose, *chunks_[c], kIdentity, margin_);
+    });
+  }
+
+  enum class Verdict { kFree, kContact, kUnknown };
+
+  // What the field proves about robot r and the world, part by part (a
+  // part is a connected component of its surface):
+  //  - free, when every leaf-or-cleared sphere of every part is farther
+  //    from the world than its radius plus the margin;
+  //  - contact, when one part has a sphere holding a surface point wholly
+  //    inside a closed part of the world and another wholly outside, or
+  //    failing that a vertex surely inside and one surely outside: its
+  //    surface then crosses the world's.
+  Verdict against_field(int r) const {
+    const Eigen::Isometry3d& pose = poses_[r];
+    // One lookup clears a robot far from everything.
+    const SphereNode& root = trees_[r].root();
+    if (field_.lower_bound(pose * root.centre) > root.radius + margin_) return Verdict::kFree;
+    // Then the vertices: a handful of lookups proves most contacts.
+    std::array<std::pair<bool, bool>, 64> sides{};  // (inside, outside) per part, for the first 64 parts
+    for (std::size_t p = 0; p < parts_[r].size(); ++p) {
+      bool inside = false, outside = false;
+      for (const Vec3& v : parts_[r][p].vertices) {
+        const ClearanceField::Side side = field_.side(pose * v);
+        inside = inside || side == ClearanceField::Side::kInside;
+        outside = outside || side == ClearanceField::Side::kOutside;
+        if (inside && outside) return Verdict::kContact;
+      }
+      if (p < sides.size()) sides[p] = {inside, outside};
     }
-    return true;
+    // Then the spheres, stopping at the first leaf the field cannot clear;
+    // spheres on the way that lie wholly on one side may still prove contact.
+    for (std::size_t p = 0; p < parts_[r].size(); ++p) {
+      auto [inside, outside] = p < sides.size() ? sides[p] : std::pair{false, false};
+      const SphereTree& tree = parts_[r][p].tree;
+      std::array<std::uint32_t, 8 * kSphereTreeDepth + 2> stack;
+      std::size_t top = 0;
+      stack[top++] = 0;
+      while (top > 0) {
+        const SphereNode& node = tree.node(stack[--top]);
+        const Vec3 centre = pose * node.centre;
+        const double bound = field_.lower_bound(centre);
+        if (bound > node.radius && node.touches_surface) {
+          const ClearanceField::Side side = field_.side(centre);
+          inside = inside || side == ClearanceField::Side::kInside;
+          outside = outside || side == ClearanceField::Side::kOutside;
+          if (inside && outside) return Verdict::kContact;
+        }
+        if (bound > node.radius + margin_) continue;
+        if (node.child_count == 0) return Verdict::kUnknown;
+        for (std::uint32_t c = 0; c < node.child_count; ++c) stack[top++] = node.first_child + c;
+      }
+    }
+    return Verdict::kFree;
+  }
+
+  // A connected component of a robot's surface, for against_field().
+  struct SurfacePart {
+    SphereTree tree;
+    std::vector<Vec3> vertices;
+  };
+
+  static std::vector<SurfacePart> surface_parts(const TriangleMesh& mesh) {
+    std::vector<int> component;
+    const int count = mesh_components(mesh, component);
+    std::vector<TriangleMesh> meshes(static_cast<std::size_t>(count));
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      TriangleMesh& part = meshes[component[t]];
+      const auto base = static_cast<std::uint32_t>(part.vertices.size());
+      for (std::uint32_t v : mesh.triangles[t]) part.vertices.push_back(mesh.vertices[v]);
+      part.triangles.push_back({base, base + 1, base + 2});
+    }
+    std::vector<SurfacePart> out;
+    for (const TriangleMesh& part : meshes) out.push_back({SphereTree(part, kSphereTreeDepth), {}});
+    // Each vertex once: vertices are what pokes into obstacles first.
+    std::vector<bool> seen(mesh.vertices.size(), false);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+      for (std::uint32_t v : mesh.triangles[t])
+        if (!seen[v]) {
+          seen[v] = true;
+          out[component[t]].vertices.push_back(mesh.vertices[v]);
+        }
+    return out;
   }
 
   // Whether robots i and j are apart by their sphere trees (both descend
@@ -228,8 +395,11 @@ class FclImpl final : public FclChecker::Impl {
 
   Scene frame_;  // poses, bounds and robot count; no geometry
   std::vector<std::unique_ptr<Model>> robots_;
-  std::unique_ptr<Model> world_;
+  std::vector<std::unique_ptr<Model>> chunks_;  // the world, in pieces
+  detail::AabbTree chunk_tree_;
+  std::vector<Vec3> robot_centres_, robot_halves_;  // each robot's box in its frame
   std::vector<SphereTree> trees_;
+  std::vector<std::vector<SurfacePart>> parts_;  // per robot, per surface component
   ClearanceField field_;
   bool use_field_ = false;
   double margin_;

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
+
+#include "nncd/collision/clearance_field.hpp"
 
 namespace nncd {
 
@@ -21,6 +24,13 @@ struct Builder {
     for (std::uint32_t t : tris) tight.extend(boxes[t].intersection(cell));
     nodes[slot].centre = tight.center();
     nodes[slot].radius = 0.5 * tight.diagonal().norm() * (1.0 + 1e-12);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::uint32_t t : tris) {
+      const auto& v = body.triangles[t];
+      nearest = std::min(nearest, point_triangle_distance(nodes[slot].centre, body.vertices[v[0]], body.vertices[v[1]],
+                                                          body.vertices[v[2]]));
+    }
+    nodes[slot].touches_surface = nearest < nodes[slot].radius * (1.0 - 1e-9);
     if (level >= depth) return;
 
     // Split in half along every axis that has a length (flat bodies do not

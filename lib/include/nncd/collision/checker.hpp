@@ -19,6 +19,7 @@ struct CheckStats {
   std::uint64_t out_of_bounds = 0;   // ... rejected by the bounds test alone
   std::uint64_t narrow_phase = 0;    // exact geometric tests run (FCL, GJK, SAT, ...)
   std::uint64_t certified_free = 0;  // bodies cleared without a narrow phase
+  std::uint64_t certified_contact = 0;  // contacts proven without a narrow phase
 };
 
 /// The bounding volume of FCL's BVH models (FCL's BVHModel<BV>).
@@ -36,8 +37,9 @@ struct CheckerOptions {
   /// sphere tree of each robot against a distance grid of the world. Exact:
   /// the answer is the one FCL alone gives; off, every check runs FCL.
   bool clearance_field = true;
-  /// FCL: cells of the distance grid along the longest side of the bounds.
-  int field_cells = 48;
+  /// FCL: cells of the distance grid along its longest side; 0 (default):
+  /// cells an eighth of the smallest robot, within a 4M-vertex budget.
+  int field_cells = 0;
 };
 
 /// "OBBRSS", "OBB", "RSS", "AABB", "kIOS" (case-insensitive); InputError otherwise.

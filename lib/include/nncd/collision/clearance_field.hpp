@@ -1,12 +1,19 @@
 #pragma once
-// Lower bounds on the distance from any point of space to a fixed triangle
-// set, read off a grid: the exact distance from each grid vertex to the
-// triangles (capped), minus the distance to that vertex (the distance to a
-// set is 1-Lipschitz). A robot whose bounding spheres all clear the field is
-// free of the world without a single triangle test; the bound is never
-// larger than the true distance, so the answer is the narrow phase's.
+// What a grid can tell for sure about a point's relation to a fixed triangle
+// set (the world), without a triangle test:
+//  - a lower bound on its distance to the triangles: the exact distance at
+//    the nearest grid vertex (capped) minus the distance to that vertex (the
+//    distance to a set is 1-Lipschitz);
+//  - whether it is surely inside or surely outside the world's closed parts
+//    (its watertight connected components), when the vertex's side is known
+//    and the vertex is farther from every triangle than from the point.
+// A robot whose spheres all clear the field touches no triangle; a robot
+// surface with one point surely inside a closed part and one surely outside
+// crosses that part's surface. Both bounds are exact, so the answers they
+// give are the narrow phase's.
 
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -17,34 +24,39 @@ namespace nncd {
 
 class ClearanceField {
  public:
-  /// An empty field: lower_bound() is 0 everywhere (nothing is cleared).
+  enum class Side : std::int8_t { kInside = -1, kUnknown = 0, kOutside = 1 };
+
+  /// An empty field: lower_bound() is 0 everywhere, every side unknown.
   ClearanceField() = default;
 
-  /// Samples the distance to `world` on a grid over `region` with about
-  /// `cells` cells along its longest side; distances are exact up to `cap`
-  /// and recorded as `cap` beyond it (still a lower bound). A world with no
-  /// triangles gives +infinity everywhere.
+  /// Samples `world` on a grid over `region` with about `cells` cells along
+  /// its longest side; distances are exact up to `cap` and recorded as `cap`
+  /// beyond it (still a lower bound). A world with no triangles is +infinity
+  /// away from everything, and everything is outside it.
   ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells, double cap);
 
   /// A number <= the distance from `p` to the nearest triangle.
   double lower_bound(const Vec3& p) const {
     if (empty_world_) return kFar;
     if (values_.empty()) return 0.0;
-    int idx[3];
-    double gap2 = 0.0;
-    for (int a = 0; a < 3; ++a) {
-      const double u = (p[a] - origin_[a]) * inv_spacing_;
-      int i = static_cast<int>(u + 0.5);  // nearest vertex; clamped below
-      i = i < 0 ? 0 : (i >= dims_[a] ? dims_[a] - 1 : i);
-      if (!(u > -1e9 && u < 1e9)) i = 0;  // NaN or far away: any vertex is a valid anchor
-      idx[a] = i;
-      const double d = p[a] - (origin_[a] + i * spacing_);
-      gap2 += d * d;
-    }
-    const double v = values_[(static_cast<std::size_t>(idx[2]) * dims_[1] + idx[1]) * dims_[0] + idx[0]];
-    return v - std::sqrt(gap2) - slack_;
+    double gap;
+    const float v = at(p, gap);
+    return std::abs(v) - gap - slack_;
   }
 
+  /// kInside (kOutside) only when `p` is surely inside (outside) every
+  /// closed part of the world it could be in.
+  Side side(const Vec3& p) const {
+    if (empty_world_) return Side::kOutside;
+    if (values_.empty() || !has_solids_) return Side::kUnknown;
+    double gap;
+    const float v = at(p, gap);
+    if (std::abs(v) - gap - slack_ <= 0.0) return Side::kUnknown;
+    return v < 0 ? Side::kInside : Side::kOutside;
+  }
+
+  /// Whether some part of the world is closed (so side() can answer).
+  bool has_solids() const { return has_solids_ || empty_world_; }
   double spacing() const { return spacing_; }
   double cap() const { return cap_; }
   std::size_t vertex_count() const { return values_.size(); }
@@ -52,15 +64,44 @@ class ClearanceField {
   static constexpr double kFar = 1e300;
 
  private:
-  std::vector<float> values_;  // rounded down from the exact doubles
+  // The value at the grid vertex nearest to p, and the distance to it.
+  float at(const Vec3& p, double& gap) const {
+    std::size_t index = 0, stride = 1;
+    double gap2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double u = (p[a] - origin_[a]) * inv_spacing_;
+      int i = static_cast<int>(u + 0.5);
+      i = i < 0 ? 0 : (i >= dims_[a] ? dims_[a] - 1 : i);
+      if (!(u > -1e9 && u < 1e9)) i = 0;  // NaN or far away: any vertex is a valid anchor
+      const double d = p[a] - (origin_[a] + i * spacing_);
+      gap2 += d * d;
+      index += static_cast<std::size_t>(i) * stride;
+      stride *= static_cast<std::size_t>(dims_[a]);
+    }
+    gap = std::sqrt(gap2);
+    return values_[index];
+  }
+
+  // Distance to the triangles, negative inside a closed part, magnitudes
+  // rounded down from the exact doubles.
+  std::vector<float> values_;
   Vec3 origin_ = Vec3::Zero();
   double spacing_ = 0.0, inv_spacing_ = 0.0, cap_ = 0.0, slack_ = 0.0;
   int dims_[3] = {0, 0, 0};
   bool empty_world_ = false;
+  bool has_solids_ = false;
 };
 
 /// Euclidean distance from `p` to the triangle (a, b, c) (closed, any shape,
 /// degenerate ones included).
 double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Connected components of a mesh's triangles (through shared vertices),
+/// as a component index per triangle; returns the number of components.
+int mesh_components(const TriangleMesh& mesh, std::vector<int>& component);
+
+/// Whether the triangles of one component form a closed surface: every edge
+/// is shared by exactly two of them.
+bool component_is_closed(const TriangleMesh& mesh, const std::vector<int>& component, int which);
 
 }  // namespace nncd

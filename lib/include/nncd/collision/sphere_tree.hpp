@@ -17,6 +17,11 @@ struct SphereNode {
   double radius = 0.0;
   std::uint32_t first_child = 0;  // children are contiguous
   std::uint32_t child_count = 0;  // 0: a leaf
+  /// Whether a point of the surface lies in the sphere. A node's sphere
+  /// covers its part of the surface but may also hold empty corners of the
+  /// body's box; only a node with a surface point can stand for the
+  /// surface's side of the world.
+  bool touches_surface = false;
 };
 
 class SphereTree {

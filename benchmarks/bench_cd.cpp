@@ -1,0 +1,213 @@
+// CD and LP on the paper's scenarios, nncd's checkers against FCL called
+// the way OMPL.app calls it, on the same poses in the same run.
+//
+//   CD/<scenario spec>/<checker>/m:<m>          one valid() per iteration
+//   LP/<scenario spec>/<checker>/res_milli:<r>  one valid_motion() per iteration,
+//   LP/<scenario spec>/<checker>/step_milli:<s>   resolution r/1000 of the extent or STEP s/1000
+//
+// Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
+// the scene has the shapes they need, hypercube on the hypercube. Poses are
+// uniform samples of the problem's space (fixed seed), cycled; motions go
+// from a valid sample a tenth of the space's extent towards another sample.
+// Counters (machine independent, from the pool, untimed):
+//   valid        fraction of the pool that is valid
+//   narrow_phase exact geometric tests per check
+//   cleared      bodies cleared of the world without one, per check
+//   proven_contact  contacts proven without one, per check
+//   mismatches   poses of the pool on which the checker and the peer disagree
+//   n_cd_in_lp   CD calls per motion (LP)
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+
+#include "nncd/collision/fcl_checker.hpp"
+#include "nncd/local/discrete_motion.hpp"
+#include "nncd/scenario/problem_space.hpp"
+#include "nncd/scenario/scenario.hpp"
+#include "peers/omplapp_fcl.hpp"
+
+namespace nncd::bench {
+namespace {
+
+constexpr int kPosePool = 1024;
+constexpr int kMotionPool = 256;
+constexpr std::uint64_t kSeed = 20161;
+
+const std::vector<std::string> kScenarios = {
+    "hypercube:d=2,mu=0.25",         "hypercube:d=8,mu=0.25",         "hypercube:d=32,mu=0.25",
+    "grid3d:cells=2",                "grid3d:cells=3",                "grid3d:cells=4",
+    "grid3d:cells=6",                "random_polygons:polygons=5",    "random_polygons:polygons=10",
+    "random_polygons:polygons=20",   "random_polygons:polygons=40",   "cubicles:robots=1",
+    "cubicles:robots=2",             "cubicles:robots=4",             "cubicles:robots=6",
+};
+
+// A scenario with its pose pool, built once per run.
+struct Workload {
+  Problem problem;
+  int state_size = 0;
+  double extent = 0.0;
+  std::vector<double> poses;          // kPosePool states
+  std::vector<double> motion_starts;  // kMotionPool valid states
+  std::vector<double> motion_ends;    // a tenth of the extent away from each start
+};
+
+const Workload& workload(const std::string& spec) {
+  static std::map<std::string, std::unique_ptr<Workload>> cache;
+  auto& slot = cache[spec];
+  if (slot) return *slot;
+  auto w = std::make_unique<Workload>();
+  w->problem = make_scenario(spec);
+  w->state_size = w->problem.state_size();
+  std::unique_ptr<Checker> truth = w->problem.make_checker();
+  with_problem_space(w->problem, [&](const auto& space) {
+    Rng rng(kSeed);
+    const std::size_t n = static_cast<std::size_t>(w->state_size);
+    w->extent = space.extent();
+    w->poses.resize(kPosePool * n);
+    for (int i = 0; i < kPosePool; ++i) space.sample(rng, &w->poses[i * n]);
+    std::vector<double> far(n);
+    for (int i = 0; i < kMotionPool; ++i) {
+      std::vector<double> a(w->problem.start);
+      for (int attempt = 0; attempt < 10000; ++attempt) {
+        space.sample(rng, a.data());
+        if (truth->valid(a.data())) break;
+        a = w->problem.start;  // a scene with almost no free space falls back on the start
+      }
+      space.sample(rng, far.data());
+      std::vector<double> b(n);
+      const double d = space.distance(a.data(), far.data());
+      space.interpolate(a.data(), far.data(), d > 0 ? std::min(1.0, 0.1 * w->extent / d) : 0.0, b.data());
+      w->motion_starts.insert(w->motion_starts.end(), a.begin(), a.end());
+      w->motion_ends.insert(w->motion_ends.end(), b.begin(), b.end());
+    }
+  });
+  slot = std::move(w);
+  return *slot;
+}
+
+std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::string& name) {
+  if (name == "omplapp_fcl") return std::make_unique<peers::OmplAppFclChecker>(*problem.scene);
+  if (name == "hypercube") return problem.make_checker();
+  return problem.make_checker(parse_checker_kind(name));
+}
+
+// The checkers that apply to a problem.
+std::vector<std::string> checkers_for(const Problem& problem) {
+  if (problem.hypercube) return {"hypercube"};
+  std::vector<std::string> out = {"fcl", "omplapp_fcl"};
+  const Scene& s = *problem.scene;
+  bool boxes = s.obstacles.boxes_exact, convex = s.obstacles.convex_exact;
+  for (const Geometry& r : s.robots) {
+    boxes = boxes && r.boxes_exact;
+    convex = convex && r.convex_exact;
+  }
+  if (boxes) out.push_back("box");
+  if (convex) {
+    out.push_back("ccd_gjk");
+    out.push_back("ccd_mpr");
+  }
+  return out;
+}
+
+// The checker of the family being run, built once (models, fields).
+Checker& cached_checker(const std::string& spec, const std::string& name) {
+  static std::string key;
+  static std::unique_ptr<Checker> checker;
+  if (key != spec + "/" + name || !checker) {
+    checker.reset();
+    checker = make_bench_checker(workload(spec).problem, name);
+    key = spec + "/" + name;
+  }
+  return *checker;
+}
+
+void run_cd(benchmark::State& state, const std::string& spec, const std::string& name) {
+  const Workload& w = workload(spec);
+  Checker& checker = cached_checker(spec, name);
+  const std::size_t n = static_cast<std::size_t>(w.state_size);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(checker.valid(&w.poses[(i % kPosePool) * n]));
+    ++i;
+  }
+  // Counters from the whole pool, untimed; answers compared with the peer
+  // (with FCL's own answer on the hypercube, which has no FCL peer).
+  std::unique_ptr<Checker> peer =
+      w.problem.hypercube ? nullptr : std::make_unique<peers::OmplAppFclChecker>(*w.problem.scene);
+  checker.reset_stats();
+  int valid = 0, mismatches = 0;
+  for (int p = 0; p < kPosePool; ++p) {
+    const bool answer = checker.valid(&w.poses[p * n]);
+    valid += answer;
+    if (peer) mismatches += answer != peer->valid(&w.poses[p * n]);
+  }
+  state.counters["valid"] = double(valid) / kPosePool;
+  state.counters["narrow_phase"] = double(checker.stats().narrow_phase) / kPosePool;
+  state.counters["cleared"] = double(checker.stats().certified_free) / kPosePool;
+  state.counters["proven_contact"] = double(checker.stats().certified_contact) / kPosePool;
+  state.counters["mismatches"] = mismatches;
+  state.counters["n_cd"] = 1;
+}
+
+void run_lp(benchmark::State& state, const std::string& spec, const std::string& name, MotionSpacing spacing) {
+  const Workload& w = workload(spec);
+  Checker& checker = cached_checker(spec, name);
+  const std::size_t n = static_cast<std::size_t>(w.state_size);
+  with_problem_space(w.problem, [&](const auto& space) {
+    DiscreteMotionValidator lp(space, checker, spacing);
+    std::size_t i = 0;
+    for (auto _ : state) {
+      const std::size_t m = (i++ % kMotionPool) * n;
+      benchmark::DoNotOptimize(lp.valid_motion(&w.motion_starts[m], &w.motion_ends[m]));
+    }
+    lp.reset_stats();
+    int valid = 0;
+    for (int m = 0; m < kMotionPool; ++m) valid += lp.valid_motion(&w.motion_starts[m * n], &w.motion_ends[m * n]);
+    state.counters["valid"] = double(valid) / kMotionPool;
+    state.counters["n_cd_in_lp"] = double(lp.stats().total_cd_calls()) / kMotionPool;
+    state.counters["n_lp"] = 1;
+  });
+}
+
+template <class F>
+void add(const std::string& name, F body) {
+  benchmark::RegisterBenchmark(name.c_str(), [body](benchmark::State& state) {
+    try {
+      body(state);
+    } catch (const std::exception& e) {  // one bad family must not end the run
+      state.SkipWithError(e.what());
+    }
+  })->Unit(benchmark::kMicrosecond);
+}
+
+const bool registered = [] {
+  for (const std::string& spec : kScenarios) {
+    Problem problem;
+    try {
+      problem = make_scenario(spec);
+    } catch (const std::exception& e) {
+      add("CD/" + spec, [message = std::string(e.what())](benchmark::State& s) { s.SkipWithError(message.c_str()); });
+      continue;
+    }
+    const std::string canonical = problem.name;
+    const std::string m = std::to_string(problem.triangle_count());
+    for (const std::string& checker : checkers_for(problem))
+      add("CD/" + canonical + "/" + checker + "/m:" + m,
+          [=](benchmark::State& s) { run_cd(s, canonical, checker); });
+    for (const std::string& checker : checkers_for(problem)) {
+      if (checker != "fcl" && checker != "omplapp_fcl" && checker != "hypercube") continue;
+      for (int r : {2, 5, 10, 20, 50})
+        add("LP/" + canonical + "/" + checker + "/res_milli:" + std::to_string(r),
+            [=](benchmark::State& s) { run_lp(s, canonical, checker, MotionSpacing::resolution(r / 1000.0)); });
+      for (int step : {20, 100})
+        add("LP/" + canonical + "/" + checker + "/step_milli:" + std::to_string(step),
+            [=](benchmark::State& s) { run_lp(s, canonical, checker, MotionSpacing::step(step / 1000.0)); });
+    }
+  }
+  return true;
+}();
+
+}  // namespace
+}  // namespace nncd::bench

@@ -1,0 +1,46 @@
+#include "nncd/collision/checker.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <utility>
+
+#include "nncd/core/error.hpp"
+
+namespace nncd {
+
+namespace {
+
+// FCL's own spellings, in the order of the enum.
+constexpr std::array<std::pair<BvKind, const char*>, 5> kBvNames = {{
+    {BvKind::kOBBRSS, "OBBRSS"},
+    {BvKind::kOBB, "OBB"},
+    {BvKind::kRSS, "RSS"},
+    {BvKind::kAABB, "AABB"},
+    {BvKind::kKIOS, "kIOS"},
+}};
+
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+}  // namespace
+
+BvKind parse_bv_kind(const std::string& text) {
+  const std::string key = lower(text);
+  for (const auto& [kind, name] : kBvNames)
+    if (key == lower(name)) return kind;
+  std::string valid;
+  for (const auto& [kind, name] : kBvNames) valid.append(valid.empty() ? "" : ", ").append(name);
+  throw InputError("unknown bounding volume '" + text + "': expected one of " + valid + " (case-insensitive)");
+}
+
+std::string bv_kind_name(BvKind kind) {
+  for (const auto& [k, name] : kBvNames)
+    if (k == kind) return name;
+  throw InputError("bv_kind_name: not a BvKind (" + std::to_string(static_cast<int>(kind)) + ")");
+}
+
+}  // namespace nncd
