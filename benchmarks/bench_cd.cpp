@@ -8,7 +8,7 @@
 // Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
 // uniform samples of the problem's space (fixed seed), cycled; motions go
-// from a valid sample a tenth of the space's extent towards another sample.
+// from a valid sample a twentieth of the space's extent towards another sample.
 // Counters (machine independent, from the pool, untimed):
 //   valid        fraction of the pool that is valid
 //   narrow_phase exact geometric tests per check
@@ -50,7 +50,7 @@ struct Workload {
   double extent = 0.0;
   std::vector<double> poses;          // kPosePool states
   std::vector<double> motion_starts;  // kMotionPool valid states
-  std::vector<double> motion_ends;    // a tenth of the extent away from each start
+  std::vector<double> motion_ends;    // a twentieth of the extent away from each start
 };
 
 const Workload& workload(const std::string& spec) {
@@ -78,7 +78,7 @@ const Workload& workload(const std::string& spec) {
       space.sample(rng, far.data());
       std::vector<double> b(n);
       const double d = space.distance(a.data(), far.data());
-      space.interpolate(a.data(), far.data(), d > 0 ? std::min(1.0, 0.1 * w->extent / d) : 0.0, b.data());
+      space.interpolate(a.data(), far.data(), d > 0 ? std::min(1.0, 0.05 * w->extent / d) : 0.0, b.data());
       w->motion_starts.insert(w->motion_starts.end(), a.begin(), a.end());
       w->motion_ends.insert(w->motion_ends.end(), b.begin(), b.end());
     }

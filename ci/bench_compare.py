@@ -35,6 +35,8 @@ TOLERANCE = 0.10
 MACHINE_INDEPENDENT = {
     "dist_evals", "reported", "nodes_visited", "n_nn", "n_knn", "n_rnn", "n_ap",
     "n_cd", "n_lp", "n_lp_a", "n_lp_b", "n_cd_in_lp",
+    # CD/LP: answers and work on a fixed pose pool (mismatches with the peer must stay 0).
+    "valid", "narrow_phase", "mismatches", "cleared", "proven_contact",
 }
 
 # Keys of a benchmark entry that are not user counters.

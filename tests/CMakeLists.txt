@@ -19,12 +19,18 @@ target_link_libraries(test_volume PRIVATE nncd::volume)
 
 nncd_test(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE nncd_cli nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # The installed binary: exit codes as a user sees them.
 add_test(NAME cli.radius_bad_spec_exits_2
          COMMAND sh -c "$<TARGET_FILE:nncd> radius --space 'SE3:1,x' --n 100; test $? -eq 2")
 add_test(NAME cli.radius_prints_json COMMAND nncd radius --space SE3 --n 1000)
 set_tests_properties(cli.radius_prints_json PROPERTIES PASS_REGULAR_EXPRESSION "\"r_n\":")
+add_test(NAME cli.collide_bad_scenario_exits_2
+         COMMAND sh -c "echo 0,0 > cli_pose.csv; $<TARGET_FILE:nncd> collide --scenario 'hypercube:d=2,size=3' --poses cli_pose.csv; test $? -eq 2")
+add_test(NAME cli.collide_prints_answers
+         COMMAND sh -c "printf '0.5,0.5\\n0.1,0.1\\n' > cli_poses.csv; $<TARGET_FILE:nncd> collide --scenario hypercube:d=2 --poses cli_poses.csv")
+set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSION "^0\n1\n$")
 
 nncd_test(test_nn_kd_tree test_nn_kd_tree.cpp)
 target_link_libraries(test_nn_kd_tree PRIVATE nncd::nn_factory nncd::volume)

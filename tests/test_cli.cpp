@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "nncd/core/format.hpp"
+#include "nncd/scenario/scenario.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/ball_volume.hpp"
 #include "nncd/volume/radius.hpp"
@@ -187,6 +189,126 @@ TEST(CliNn, BadInputNamesTheFileAndLine) {
     EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " -> " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
+}
+
+}  // namespace
+}  // namespace nncd
+
+namespace nncd {
+namespace {
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string data_file(const std::string& relative) { return std::string(NNCD_DATA_DIR) + "/" + relative; }
+
+TEST(CliCollide, PrintsOneLinePerPose) {
+  // The centred square [0.25, 0.75]^2 (measure 0.25), closed; [0, 1]^2 bounds.
+  const std::string poses = write_file("hc_poses.csv", "0.5,0.5\n0.1,0.1\n0.75,0.5\n0.7500001,0.5\n1.5,0.5\n");
+  const CliResult r = run({"collide", "--scenario", "hypercube:d=2,mu=0.25", "--poses", poses});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "0\n1\n0\n1\n0\n");
+  const CliResult fat = run({"collide", "--scenario", "hypercube:d=2,mu=0.25", "--poses", poses, "--margin", "0.01"});
+  EXPECT_EQ(fat.out, "0\n1\n0\n0\n0\n");
+}
+
+TEST(CliCollide, OmplAppProblemStartAndGoalAreFreeAndTheWallIsNot) {
+  // wall_hole.cfg: the start (-3, -3, 0) and goal (3, -3, 0, a quarter turn
+  // about z) are free; a robot at the origin of the wall (x = 0) is not,
+  // unless it is in the hole (y = z = 0).
+  const std::string poses = write_file("wall_poses.csv",
+                                       "-3,-3,0, 0,0,0,1\n"
+                                       "3,-3,0, 0,0,0.7071067811865476,0.7071067811865476\n"
+                                       "0,-3,0, 0,0,0,1\n"
+                                       "0,0,0, 0,0,0,1\n");
+  for (const char* checker : {"fcl"}) {
+    const CliResult r =
+        run({"collide", "--problem", data_file("problems/wall_hole.cfg"), "--poses", poses, "--checker", checker});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "1\n1\n0\n1\n") << checker;
+  }
+}
+
+TEST(CliCollide, EveryCheckerOfAScenarioAgreesOnItsStartAndGoal) {
+  for (const char* spec : {"grid3d:cells=3", "cubicles:robots=2"}) {
+    const Problem problem = make_scenario(spec);
+    std::ostringstream csv;
+    for (const auto* state : {&problem.start, &problem.goal}) {
+      for (std::size_t i = 0; i < state->size(); ++i) csv << (i ? "," : "") << format_number((*state)[i]);
+      csv << '\n';
+    }
+    const std::string poses = write_file("scenario_poses.csv", csv.str());
+    for (const char* checker : {"fcl", "box", "ccd_gjk", "ccd_mpr"}) {
+      const CliResult r = run({"collide", "--scenario", spec, "--poses", poses, "--checker", checker});
+      ASSERT_EQ(r.code, 0) << spec << " " << checker << ": " << r.err;
+      EXPECT_EQ(r.out, "1\n1\n") << spec << " " << checker;
+    }
+  }
+}
+
+TEST(CliCollide, BadInputExitsTwoNamingWhatIsWrong) {
+  const std::string good = write_file("good_se3.csv", "-3,-3,0,0,0,0,1\n");
+  const std::string short_line = write_file("short_se3.csv", "-3,-3,0,0,0,0,1\n1,2,3\n");
+  const std::string cfg_no_mesh = write_file("no_mesh.cfg",
+                                             "[problem]\nrobot = missing_robot.obj\nworld = missing_world.obj\n"
+                                             "start.x = 0\nstart.y = 0\nstart.theta = 0\n"
+                                             "goal.x = 1\ngoal.y = 1\ngoal.theta = 0\n");
+  const std::string cfg_bad = write_file("bad.cfg", "[problem]\nrobot = a.obj\nstart.x = zero\n");
+  const std::string wall = data_file("problems/wall_hole.cfg");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"collide", "--problem", wall, "--poses", short_line}, "short_se3.csv:2: expected 7 numbers per state"},
+      {{"collide", "--problem", wall, "--poses", "/no/poses.csv"}, "/no/poses.csv: cannot open"},
+      {{"collide", "--problem", cfg_no_mesh, "--poses", good}, "missing_robot.obj"},
+      {{"collide", "--problem", cfg_bad, "--poses", good}, "bad.cfg:3"},
+      {{"collide", "--problem", "/no/problem.cfg", "--poses", good}, "/no/problem.cfg"},
+      {{"collide", "--scenario", "grid3d:cells=4,colour=red", "--poses", good}, "unknown key 'colour'"},
+      {{"collide", "--scenario", "hypercube:d=0", "--poses", good}, "d=0"},
+      {{"collide", "--scenario", "maze", "--poses", good}, "maze"},
+      {{"collide", "--problem", wall, "--scenario", "grid3d", "--poses", good}, "exactly one of"},
+      {{"collide", "--poses", good}, "exactly one of"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker", "gjk"}, "gjk"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker", "box"}, "box"},
+      {{"collide", "--problem", wall, "--poses", good, "--bv", "sphere"}, "sphere"},
+      {{"collide", "--problem", wall, "--poses", good, "--margin", "-1"}, "--margin"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, 2) << needle << " -> " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " -> " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
+TEST(CliScene, ExportsAnObjWithMFacesAndSummarises) {
+  const std::string out = ::testing::TempDir() + "grid3d.obj";
+  const CliResult r = run({"scene", "--scenario", "grid3d:cells=3", "--out", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["name"], make_scenario("grid3d:cells=3").name);
+  EXPECT_EQ(json["space"], "SE3^2");
+  EXPECT_EQ(json["dimension"], 12);
+  std::ifstream obj(out);
+  std::string line;
+  std::size_t faces = 0, objects = 0;
+  while (std::getline(obj, line)) {
+    faces += line.rfind("f ", 0) == 0;
+    objects += line.rfind("o ", 0) == 0;
+  }
+  EXPECT_EQ(faces, json["m"].get<std::size_t>());
+  EXPECT_EQ(objects, 3u);  // the world and two robots
+
+  const CliResult cfg = run({"scene", "--problem", data_file("problems/maze_planar.cfg")});
+  ASSERT_EQ(cfg.code, 0) << cfg.err;
+  EXPECT_EQ(nlohmann::json::parse(cfg.out)["space"], "SE2");
+
+  const CliResult list = run({"scene", "--list"});
+  for (const std::string& name : scenario_names()) EXPECT_NE(list.out.find(name + ":"), std::string::npos) << name;
+  const CliResult unwritable = run({"scene", "--scenario", "grid3d", "--out", "/no/such/dir/x.obj"});
+  EXPECT_EQ(unwritable.code, 2);
+  EXPECT_NE(unwritable.err.find("/no/such/dir/x.obj"), std::string::npos) << unwritable.err;
 }
 
 }  // namespace

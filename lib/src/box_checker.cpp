@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "aabb_tree.hpp"
+#include "check_order.hpp"
 #include "nncd/core/error.hpp"
 
 namespace nncd {
@@ -87,14 +88,6 @@ void read_boxes(const Geometry& body, const std::string& who, double grow, std::
     centres.push_back(0.5 * (box.lower + box.upper));
     halves.push_back((0.5 * (box.upper - box.lower)).array() + grow);
   }
-}
-
-// A rotation with a NaN or infinite entry would place the robot nowhere
-// (every comparison false, so "free"): such a state is out of bounds.
-bool finite(const double* state, int n) {
-  bool ok = true;
-  for (int i = 0; i < n; ++i) ok &= std::isfinite(state[i]);
-  return ok;
 }
 
 }  // namespace
@@ -202,29 +195,9 @@ int BoxChecker::state_size() const { return impl_->frame.state_size(); }
 
 bool BoxChecker::valid(const double* state) {
   Impl& m = *impl_;
-  ++stats_.calls;
-  if (!finite(state, m.frame.state_size()) || !m.frame.within_bounds(state)) {
-    ++stats_.out_of_bounds;
-    ++stats_.invalid;
-    return false;
-  }
-  const int n = m.frame.robot_count();
-  for (int r = 0; r < n; ++r) {
-    m.place(state, r);
-    if (m.hits_world(r, stats_)) {
-      ++stats_.invalid;
-      return false;
-    }
-  }
-  if (m.frame.robot_robot) {
-    for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b)
-        if (m.robots_hit(a, b, stats_)) {
-          ++stats_.invalid;
-          return false;
-        }
-  }
-  return true;
+  return detail::check_in_order(
+      m.frame, state, stats_, [&](int r) { m.place(state, r); }, [&](int r) { return m.hits_world(r, stats_); },
+      [&](int a, int b) { return m.robots_hit(a, b, stats_); });
 }
 
 }  // namespace nncd

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aabb_tree.hpp"
+#include "check_order.hpp"
 #include "nncd/core/error.hpp"
 
 namespace nncd {
@@ -108,14 +109,6 @@ void check_parts(const Geometry& body, const std::string& who, bool need_one) {
 constexpr double kMprTolerance = 1e-12;
 // GJK on polytopes ends in a few dozen steps; the cap only guards a cycle.
 constexpr unsigned long kMaxIterations = 1000;
-
-// A rotation with a NaN or infinite entry would place the robot nowhere
-// (every comparison false, so "free"): such a state is out of bounds.
-bool finite(const double* state, int n) {
-  bool ok = true;
-  for (int i = 0; i < n; ++i) ok &= std::isfinite(state[i]);
-  return ok;
-}
 
 }  // namespace
 
@@ -264,29 +257,9 @@ CcdAlgorithm CcdChecker::algorithm() const { return impl_->algorithm; }
 
 bool CcdChecker::valid(const double* state) {
   Impl& m = *impl_;
-  ++stats_.calls;
-  if (!finite(state, m.frame.state_size()) || !m.frame.within_bounds(state)) {
-    ++stats_.out_of_bounds;
-    ++stats_.invalid;
-    return false;
-  }
-  const int n = m.frame.robot_count();
-  for (int r = 0; r < n; ++r) {
-    m.place(state, r);
-    if (m.hits_world(r, stats_)) {
-      ++stats_.invalid;
-      return false;
-    }
-  }
-  if (m.frame.robot_robot) {
-    for (int a = 0; a < n; ++a)
-      for (int b = a + 1; b < n; ++b)
-        if (m.robots_hit(a, b, stats_)) {
-          ++stats_.invalid;
-          return false;
-        }
-  }
-  return true;
+  return detail::check_in_order(
+      m.frame, state, stats_, [&](int r) { m.place(state, r); }, [&](int r) { return m.hits_world(r, stats_); },
+      [&](int a, int b) { return m.robots_hit(a, b, stats_); });
 }
 
 }  // namespace nncd

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "nncd/core/error.hpp"
+#include "box_scene_checks.hpp"
 #include "nncd/scenario/scenario.hpp"
 
 namespace nncd {
@@ -96,41 +97,6 @@ Geometry l_robot() {
   return g;
 }
 
-Eigen::AlignedBox3d placed_box(const Box& b, const Eigen::Isometry3d& pose) {
-  Eigen::AlignedBox3d out;
-  for (int i = 0; i < 8; ++i)
-    out.extend(pose * Vec3(i & 1 ? b.upper.x() : b.lower.x(), i & 2 ? b.upper.y() : b.lower.y(),
-                           i & 4 ? b.upper.z() : b.lower.z()));
-  return out;
-}
-
-bool apart(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double clearance) {
-  for (int i = 0; i < 3; ++i)
-    if (a.min()[i] > b.max()[i] + clearance || b.min()[i] > a.max()[i] + clearance) return true;
-  return false;
-}
-
-// Start and goal are free by construction; this says so independently of
-// any checker (a failure is a bug here, not bad input). The poses are
-// axis-aligned, so the placed AABBs are the robot's boxes exactly.
-void require_clear(const Scene& scene, const std::vector<double>& state, const char* which) {
-  constexpr double kClearance = 0.1;
-  if (!scene.within_bounds(state.data())) throw std::logic_error(std::string("cubicles: ") + which + " out of bounds");
-  for (int r = 0; r < scene.robot_count(); ++r) {
-    const Eigen::Isometry3d pose = scene.robot_pose(state.data(), r);
-    for (const Box& b : scene.robots[r].boxes) {
-      const Eigen::AlignedBox3d placed = placed_box(b, pose);
-      for (const Box& o : scene.obstacles.boxes)
-        if (!apart(placed, Eigen::AlignedBox3d(o.lower, o.upper), kClearance))
-          throw std::logic_error(std::string("cubicles: ") + which + " of robot " + std::to_string(r) + " collides");
-      for (int q = r + 1; q < scene.robot_count(); ++q)
-        for (const Box& c : scene.robots[q].boxes)
-          if (!apart(placed, placed_box(c, scene.robot_pose(state.data(), q)), kClearance))
-            throw std::logic_error(std::string("cubicles: ") + which + " robots collide");
-    }
-  }
-}
-
 }  // namespace
 
 Problem make_cubicles(const CubiclesParams& params) {
@@ -157,8 +123,8 @@ Problem make_cubicles(const CubiclesParams& params) {
   problem.space = scene.space_spec();
   problem.lower = {scene.bounds.min().x(), scene.bounds.min().y(), scene.bounds.min().z()};
   problem.upper = {scene.bounds.max().x(), scene.bounds.max().y(), scene.bounds.max().z()};
-  require_clear(scene, problem.start, "start");
-  require_clear(scene, problem.goal, "goal");
+  detail::require_clear(scene, problem.start, "cubicles: start", 0.1);
+  detail::require_clear(scene, problem.goal, "cubicles: goal", 0.1);
   problem.scene = std::move(scene);
   return problem;
 }

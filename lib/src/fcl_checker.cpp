@@ -10,6 +10,7 @@
 #include <fcl/fcl.h>
 
 #include "aabb_tree.hpp"
+#include "check_order.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
@@ -206,48 +207,31 @@ class FclImpl final : public FclChecker::Impl {
   }
 
   bool valid(const double* state, CheckStats& stats) override {
-    ++stats.calls;
-    if (!frame_.within_bounds(state)) {
-      ++stats.out_of_bounds;
-      ++stats.invalid;
-      return false;
-    }
-    const int robots = frame_.robot_count();
-    for (int r = 0; r < robots; ++r) poses_[r] = frame_.robot_pose(state, r);
-
-    if (!chunks_.empty()) {
-      for (int r = 0; r < robots; ++r) {
-        const Verdict verdict = use_field_ ? against_field(r) : Verdict::kUnknown;
-        if (verdict == Verdict::kFree) {
-          ++stats.certified_free;
-          continue;
-        }
-        if (verdict == Verdict::kContact) {
-          ++stats.certified_contact;
-          ++stats.invalid;
-          return false;
-        }
-        if (touches_world(r, stats)) {
-          ++stats.invalid;
-          return false;
-        }
-      }
-    }
-    if (frame_.robot_robot) {
-      for (int i = 0; i < robots; ++i)
-        for (int j = i + 1; j < robots; ++j) {
-          if (trees_apart(i, j)) continue;
+    return detail::check_in_order(
+        frame_, state, stats, [&](int r) { poses_[r] = frame_.robot_pose(state, r); },
+        [&](int r) { return !chunks_.empty() && hits_world(r, stats); },
+        [&](int i, int j) {
+          if (trees_apart(i, j)) return false;
           ++stats.narrow_phase;
-          if (in_contact(*robots_[i], poses_[i], *robots_[j], poses_[j], 2.0 * margin_)) {
-            ++stats.invalid;
-            return false;
-          }
-        }
-    }
-    return true;
+          return in_contact(*robots_[i], poses_[i], *robots_[j], poses_[j], 2.0 * margin_);
+        });
   }
 
  private:
+  // Robot r against the world: the field's verdict when it has one, else
+  // FCL on the chunks near the robot.
+  bool hits_world(int r, CheckStats& stats) {
+    const Verdict verdict = use_field_ ? against_field(r) : Verdict::kUnknown;
+    if (verdict == Verdict::kFree) {
+      ++stats.certified_free;
+      return false;
+    }
+    if (verdict == Verdict::kContact) {
+      ++stats.certified_contact;
+      return true;
+    }
+    return touches_world(r, stats);
+  }
   // FCL on the chunks of the world that robot r's box (grown by the
   // margin) overlaps.
   bool touches_world(int r, CheckStats& stats) {

@@ -16,48 +16,13 @@
 #include "nncd/core/error.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/core/rng.hpp"
+#include "box_scene_checks.hpp"
 #include "nncd/scenario/scenario.hpp"
 
 namespace nncd {
 namespace {
 
 constexpr double kRobotHalf[3] = {0.3, 0.1, 0.1};
-
-// The world AABB of box `b` of a body at `pose`: exact for the axis-aligned
-// poses the scenarios start and end in, a superset otherwise.
-Eigen::AlignedBox3d placed_box(const Box& b, const Eigen::Isometry3d& pose) {
-  Eigen::AlignedBox3d out;
-  for (int i = 0; i < 8; ++i)
-    out.extend(pose * Vec3(i & 1 ? b.upper.x() : b.lower.x(), i & 2 ? b.upper.y() : b.lower.y(),
-                           i & 4 ? b.upper.z() : b.lower.z()));
-  return out;
-}
-
-bool apart(const Eigen::AlignedBox3d& a, const Eigen::AlignedBox3d& b, double clearance) {
-  for (int i = 0; i < 3; ++i)
-    if (a.min()[i] > b.max()[i] + clearance || b.min()[i] > a.max()[i] + clearance) return true;
-  return false;
-}
-
-// Start and goal are free by construction; this says so independently of
-// any checker (a failure is a bug here, not bad input).
-void require_clear(const Scene& scene, const std::vector<double>& state, const char* which) {
-  constexpr double kClearance = 0.01;
-  if (!scene.within_bounds(state.data())) throw std::logic_error(std::string("grid3d: ") + which + " out of bounds");
-  for (int r = 0; r < scene.robot_count(); ++r) {
-    const Eigen::Isometry3d pose = scene.robot_pose(state.data(), r);
-    for (const Box& b : scene.robots[r].boxes) {
-      const Eigen::AlignedBox3d placed = placed_box(b, pose);
-      for (const Box& o : scene.obstacles.boxes)
-        if (!apart(placed, Eigen::AlignedBox3d(o.lower, o.upper), kClearance))
-          throw std::logic_error(std::string("grid3d: ") + which + " of robot " + std::to_string(r) + " collides");
-      for (int q = r + 1; q < scene.robot_count(); ++q)
-        for (const Box& c : scene.robots[q].boxes)
-          if (!apart(placed, placed_box(c, scene.robot_pose(state.data(), q)), kClearance))
-            throw std::logic_error(std::string("grid3d: ") + which + " robots collide");
-    }
-  }
-}
 
 }  // namespace
 
@@ -105,8 +70,8 @@ Problem make_grid3d(const Grid3dParams& params) {
   problem.upper = {double(n), double(n), double(n)};
   problem.start = join(pose(0.0), pose(n));
   problem.goal = join(pose(n), pose(0.0));
-  require_clear(scene, problem.start, "start");
-  require_clear(scene, problem.goal, "goal");
+  detail::require_clear(scene, problem.start, "grid3d: start", 0.01);
+  detail::require_clear(scene, problem.goal, "grid3d: goal", 0.01);
   problem.scene = std::move(scene);
   return problem;
 }

@@ -25,6 +25,9 @@ Eigen::Isometry3d Scene::robot_pose(const double* state, int robot) const {
 }
 
 bool Scene::within_bounds(const double* state) const {
+  bool finite = true;
+  for (int i = 0; i < state_size(); ++i) finite &= std::isfinite(state[i]);
+  if (!finite) return false;
   const int axes = pose == PoseKind::kPlanar ? 2 : 3;
   for (int r = 0; r < robot_count(); ++r) {
     const double* p = state + r * pose_size();

@@ -42,7 +42,9 @@ struct Scene {
   /// as given (states are unit quaternions by contract).
   Eigen::Isometry3d robot_pose(const double* state, int robot) const;
 
-  /// Whether the reference point of every robot lies in `bounds` (closed).
+  /// Whether every number of `state` is finite and the reference point of
+  /// every robot lies in `bounds` (closed). A NaN or infinite rotation would
+  /// place a robot nowhere, and every overlap test would call it free.
   bool within_bounds(const double* state) const;
 
   /// m: triangles of the world plus those of every robot.
