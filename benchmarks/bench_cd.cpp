@@ -5,7 +5,8 @@
 //   LP/<scenario spec>/<checker>/res_milli:<r>  one valid_motion() per iteration,
 //   LP/<scenario spec>/<checker>/step_milli:<s>   resolution r/1000 of the extent or STEP s/1000
 //
-// Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
+// Scenarios are the paper's four and the OMPL.app-format problems of data/
+// (cfg:<name>). Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
 // uniform samples of the problem's space (fixed seed), cycled; motions go
 // from a valid sample a twentieth of the space's extent towards another sample.
@@ -24,6 +25,7 @@
 
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/local/discrete_motion.hpp"
+#include "nncd/scenario/omplapp_problem.hpp"
 #include "nncd/scenario/problem_space.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "peers/omplapp_fcl.hpp"
@@ -41,7 +43,16 @@ const std::vector<std::string> kScenarios = {
     "grid3d:cells=6",                "random_polygons:polygons=5",    "random_polygons:polygons=10",
     "random_polygons:polygons=20",   "random_polygons:polygons=40",   "cubicles:robots=1",
     "cubicles:robots=2",             "cubicles:robots=4",             "cubicles:robots=6",
+    // OMPL.app-format problems of data/problems, loaded through assimp.
+    "cfg:wall_hole",                 "cfg:l_slot",                    "cfg:maze_planar",
 };
+
+// A scenario spec, or cfg:<name> for data/problems/<name>.cfg.
+Problem load_problem(const std::string& spec) {
+  if (spec.rfind("cfg:", 0) == 0)
+    return load_omplapp_problem(std::string(NNCD_DATA_DIR) + "/problems/" + spec.substr(4) + ".cfg");
+  return make_scenario(spec);
+}
 
 // A scenario with its pose pool, built once per run.
 struct Workload {
@@ -58,7 +69,7 @@ const Workload& workload(const std::string& spec) {
   auto& slot = cache[spec];
   if (slot) return *slot;
   auto w = std::make_unique<Workload>();
-  w->problem = make_scenario(spec);
+  w->problem = load_problem(spec);
   w->state_size = w->problem.state_size();
   std::unique_ptr<Checker> truth = w->problem.make_checker();
   with_problem_space(w->problem, [&](const auto& space) {
@@ -186,12 +197,12 @@ const bool registered = [] {
   for (const std::string& spec : kScenarios) {
     Problem problem;
     try {
-      problem = make_scenario(spec);
+      problem = load_problem(spec);
     } catch (const std::exception& e) {
       add("CD/" + spec, [message = std::string(e.what())](benchmark::State& s) { s.SkipWithError(message.c_str()); });
       continue;
     }
-    const std::string canonical = problem.name;
+    const std::string canonical = spec.rfind("cfg:", 0) == 0 ? spec : problem.name;
     const std::string m = std::to_string(problem.triangle_count());
     for (const std::string& checker : checkers_for(problem))
       add("CD/" + canonical + "/" + checker + "/m:" + m,

@@ -197,17 +197,11 @@ TEST(CliNn, BadInputNamesTheFileAndLine) {
 namespace nncd {
 namespace {
 
-std::string write_file(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
-  std::ofstream(path) << text;
-  return path;
-}
-
 std::string data_file(const std::string& relative) { return std::string(NNCD_DATA_DIR) + "/" + relative; }
 
 TEST(CliCollide, PrintsOneLinePerPose) {
   // The centred square [0.25, 0.75]^2 (measure 0.25), closed; [0, 1]^2 bounds.
-  const std::string poses = write_file("hc_poses.csv", "0.5,0.5\n0.1,0.1\n0.75,0.5\n0.7500001,0.5\n1.5,0.5\n");
+  const std::string poses = write_temp("hc_poses.csv", "0.5,0.5\n0.1,0.1\n0.75,0.5\n0.7500001,0.5\n1.5,0.5\n");
   const CliResult r = run({"collide", "--scenario", "hypercube:d=2,mu=0.25", "--poses", poses});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "0\n1\n0\n1\n0\n");
@@ -219,7 +213,7 @@ TEST(CliCollide, OmplAppProblemStartAndGoalAreFreeAndTheWallIsNot) {
   // wall_hole.cfg: the start (-3, -3, 0) and goal (3, -3, 0, a quarter turn
   // about z) are free; a robot at the origin of the wall (x = 0) is not,
   // unless it is in the hole (y = z = 0).
-  const std::string poses = write_file("wall_poses.csv",
+  const std::string poses = write_temp("wall_poses.csv",
                                        "-3,-3,0, 0,0,0,1\n"
                                        "3,-3,0, 0,0,0.7071067811865476,0.7071067811865476\n"
                                        "0,-3,0, 0,0,0,1\n"
@@ -240,7 +234,7 @@ TEST(CliCollide, EveryCheckerOfAScenarioAgreesOnItsStartAndGoal) {
       for (std::size_t i = 0; i < state->size(); ++i) csv << (i ? "," : "") << format_number((*state)[i]);
       csv << '\n';
     }
-    const std::string poses = write_file("scenario_poses.csv", csv.str());
+    const std::string poses = write_temp("scenario_poses.csv", csv.str());
     for (const char* checker : {"fcl", "box", "ccd_gjk", "ccd_mpr"}) {
       const CliResult r = run({"collide", "--scenario", spec, "--poses", poses, "--checker", checker});
       ASSERT_EQ(r.code, 0) << spec << " " << checker << ": " << r.err;
@@ -250,13 +244,13 @@ TEST(CliCollide, EveryCheckerOfAScenarioAgreesOnItsStartAndGoal) {
 }
 
 TEST(CliCollide, BadInputExitsTwoNamingWhatIsWrong) {
-  const std::string good = write_file("good_se3.csv", "-3,-3,0,0,0,0,1\n");
-  const std::string short_line = write_file("short_se3.csv", "-3,-3,0,0,0,0,1\n1,2,3\n");
-  const std::string cfg_no_mesh = write_file("no_mesh.cfg",
+  const std::string good = write_temp("good_se3.csv", "-3,-3,0,0,0,0,1\n");
+  const std::string short_line = write_temp("short_se3.csv", "-3,-3,0,0,0,0,1\n1,2,3\n");
+  const std::string cfg_no_mesh = write_temp("no_mesh.cfg",
                                              "[problem]\nrobot = missing_robot.obj\nworld = missing_world.obj\n"
                                              "start.x = 0\nstart.y = 0\nstart.theta = 0\n"
                                              "goal.x = 1\ngoal.y = 1\ngoal.theta = 0\n");
-  const std::string cfg_bad = write_file("bad.cfg", "[problem]\nrobot = a.obj\nstart.x = zero\n");
+  const std::string cfg_bad = write_temp("bad.cfg", "[problem]\nrobot = a.obj\nstart.x = zero\n");
   const std::string wall = data_file("problems/wall_hole.cfg");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"collide", "--problem", wall, "--poses", short_line}, "short_se3.csv:2: expected 7 numbers per state"},

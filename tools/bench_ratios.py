@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Speed ratios from one Google Benchmark JSON run of `bench`.
 
-Every family name is Area/Variant/space/arg:value; this groups the runs by
-(Area, space, args), takes each variant's median real time over the
+Every family name is Area/Variant/space/arg:value (CD and LP:
+Area/scenario/Variant/arg:value); this groups the runs by (Area, space, args), takes each variant's median real time over the
 repetitions of that run, and prints, for each group, every variant's time
 and its speed-up over the peer (peer time / variant time). Use it only on
 one run: ratios are only meaningful between runs on the same machine at the
@@ -19,6 +19,11 @@ import json
 import statistics
 import sys
 from collections import defaultdict
+
+
+# Where the variant stands in a family name: Area/Variant/... by default,
+# Area/<scenario>/<checker>/... for CD and LP.
+VARIANT_FIELD = {"CD": 2, "LP": 2}
 
 
 def load(path):
@@ -49,7 +54,9 @@ def main():
         parts = name.split("/")
         if len(parts) < 3:
             continue
-        area, variant, rest = parts[0], parts[1], "/".join(parts[2:])
+        at = VARIANT_FIELD.get(parts[0], 1)
+        area, variant = parts[0], parts[at]
+        rest = "/".join(parts[1:at] + parts[at + 1:])
         groups[(area, rest)][variant] = (t, reps[name])
     wanted = [v for v in args.variants.split(",") if v]
     best = [v for v in args.best.split(",") if v]

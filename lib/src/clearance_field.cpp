@@ -189,8 +189,9 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
   // distance below cap is found, by the triangle that attains it.
   for (const auto& t : world.triangles) {
     const Vec3 &a = world.vertices[t[0]], &b = world.vertices[t[1]], &c = world.vertices[t[2]];
-    const Vec3 lo = a.cwiseMin(b).cwiseMin(c).array() - cap;
-    const Vec3 hi = a.cwiseMax(b).cwiseMax(c).array() + cap;
+    const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
+    const Vec3 lo = tlo.array() - cap;
+    const Vec3 hi = thi.array() + cap;
     int from[3], to[3];
     for (int k = 0; k < 3; ++k) {
       from[k] = std::max(0, static_cast<int>(std::floor((lo[k] - origin_[k]) * inv_spacing_)));
@@ -201,15 +202,21 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
         for (int x = from[0]; x <= to[0]; ++x) {
           const Vec3 g = origin_ + spacing_ * Vec3(x, y, z);
           double& slot = exact[(static_cast<std::size_t>(z) * dims_[1] + y) * dims_[0] + x];
+          // The triangle's box is no nearer than the triangle: skip what
+          // it cannot improve (most vertices, once a near triangle is in).
+          const Vec3 out = (tlo - g).cwiseMax(g - thi).cwiseMax(0.0);
+          if (out.squaredNorm() >= slot * slot) continue;
           slot = std::min(slot, point_triangle_distance(g, a, b, c));
         }
   }
   const std::vector<bool> inside = inside_closed_parts(world, origin_, spacing_, dims_, has_solids_);
   values_.resize(total);
+  unit_ = cap / 32767.0;
   for (std::size_t i = 0; i < total; ++i) {
-    float f = static_cast<float>(exact[i]);
-    if (static_cast<double>(f) > exact[i]) f = std::nextafter(f, 0.0f);
-    values_[i] = inside[i] ? -f : f;
+    // Rounded down, and one unit less for the rounding of the product back.
+    const double units = std::max(0.0, std::floor(std::min(exact[i], cap) / unit_) - 1.0);
+    const auto q = static_cast<std::int16_t>(units);
+    values_[i] = inside[i] ? static_cast<std::int16_t>(-q) : q;
   }
   // Rounding in the distances, the vertex positions and the caller's
   // transforms is relative to the size of the scene; this absorbs it.

@@ -27,10 +27,10 @@ constexpr int kSphereTreeDepth = 4;
 // The world is cut into chunks of at most this many triangles, each its own
 // BVH under an AABB tree: a robot meets FCL only for the chunks its box
 // overlaps, and a small BVH is entered and left quickly.
-constexpr std::size_t kChunkTriangles = 48;
+constexpr std::size_t kChunkTriangles = 8;
 
-// The clearance field's budget: 4M vertices, 16 MB.
-constexpr double kFieldVertices = 4e6;
+// The clearance field's budget: 1M vertices, 2 MB, a core's L2 cache here.
+constexpr double kFieldVertices = 1e6;
 
 // Splits the triangles in [begin, end) at the median of their centroids
 // along the longest side, until each part is small enough.
@@ -171,8 +171,8 @@ class FclImpl final : public FclChecker::Impl {
     poses_.resize(scene.robots.size());
 
     if (options.clearance_field && !chunks_.empty()) {
-      // The grid covers every place a robot point can be; its cells are an
-      // eighth of the smallest robot (so a robot near an obstacle still has
+      // The grid covers every place a robot point can be; its cells are a
+      // twelfth of the smallest robot (so a robot near an obstacle still has
       // spheres the field can clear), coarser only past kFieldVertices.
       double smallest = std::numeric_limits<double>::infinity();
       Eigen::AlignedBox3d robot_z;

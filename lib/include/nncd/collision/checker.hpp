@@ -38,7 +38,7 @@ struct CheckerOptions {
   /// the answer is the one FCL alone gives; off, every check runs FCL.
   bool clearance_field = true;
   /// FCL: cells of the distance grid along its longest side; 0 (default):
-  /// cells an eighth of the smallest robot, within a 4M-vertex budget.
+  /// cells a twelfth of the smallest robot, within 1M vertices (2 MB).
   int field_cells = 0;
 };
 

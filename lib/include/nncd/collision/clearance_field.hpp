@@ -40,7 +40,7 @@ class ClearanceField {
     if (empty_world_) return kFar;
     if (values_.empty()) return 0.0;
     double gap;
-    const float v = at(p, gap);
+    const double v = at(p, gap);
     return std::abs(v) - gap - slack_;
   }
 
@@ -50,7 +50,7 @@ class ClearanceField {
     if (empty_world_) return Side::kOutside;
     if (values_.empty() || !has_solids_) return Side::kUnknown;
     double gap;
-    const float v = at(p, gap);
+    const double v = at(p, gap);
     if (std::abs(v) - gap - slack_ <= 0.0) return Side::kUnknown;
     return v < 0 ? Side::kInside : Side::kOutside;
   }
@@ -65,7 +65,7 @@ class ClearanceField {
 
  private:
   // The value at the grid vertex nearest to p, and the distance to it.
-  float at(const Vec3& p, double& gap) const {
+  double at(const Vec3& p, double& gap) const {
     std::size_t index = 0, stride = 1;
     double gap2 = 0.0;
     for (int a = 0; a < 3; ++a) {
@@ -79,12 +79,15 @@ class ClearanceField {
       stride *= static_cast<std::size_t>(dims_[a]);
     }
     gap = std::sqrt(gap2);
-    return values_[index];
+    return values_[index] * unit_;
   }
 
-  // Distance to the triangles, negative inside a closed part, magnitudes
-  // rounded down from the exact doubles.
-  std::vector<float> values_;
+  // Distance to the triangles in units of unit_ = cap / 32767, negative
+  // inside a closed part, magnitudes rounded down: two bytes a vertex, so
+  // that a field of a million vertices stays in a core's cache (a lookup
+  // that misses it costs more than the narrow phase it saves).
+  std::vector<std::int16_t> values_;
+  double unit_ = 0.0;
   Vec3 origin_ = Vec3::Zero();
   double spacing_ = 0.0, inv_spacing_ = 0.0, cap_ = 0.0, slack_ = 0.0;
   int dims_[3] = {0, 0, 0};
