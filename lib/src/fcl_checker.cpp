@@ -29,6 +29,9 @@ constexpr int kSphereTreeDepth = 4;
 // overlaps, and a small BVH is entered and left quickly.
 constexpr std::size_t kChunkTriangles = 8;
 
+// Vertices per robot surface part probed for the crossing test.
+constexpr std::size_t kProbeVertices = 64;
+
 // The clearance field's budget: 1M vertices, 2 MB, a core's L2 cache here.
 constexpr double kFieldVertices = 1e6;
 
@@ -325,6 +328,15 @@ class FclImpl final : public FclChecker::Impl {
           seen[v] = true;
           out[component[t]].vertices.push_back(mesh.vertices[v]);
         }
+    // A detailed mesh probes an evenly spread subset: the test is a shortcut,
+    // and the exact narrow phase follows whenever it does not decide.
+    for (SurfacePart& part : out)
+      if (part.vertices.size() > kProbeVertices) {
+        std::vector<Vec3> kept;
+        const double stride = double(part.vertices.size()) / kProbeVertices;
+        for (std::size_t i = 0; i < kProbeVertices; ++i) kept.push_back(part.vertices[std::size_t(i * stride)]);
+        part.vertices = std::move(kept);
+      }
     return out;
   }
 
