@@ -61,8 +61,18 @@ add_library(nncd_scenario STATIC
 target_link_libraries(nncd_scenario PUBLIC nncd_collision nncd_io)
 nncd_target_defaults(nncd_scenario)
 
+# nncd::planner: sPRM*, Lazy-sPRM*, ... (header-only templates over space, NN, CD, LP).
+add_library(nncd_planner INTERFACE)
+target_link_libraries(nncd_planner INTERFACE nncd_nn nncd_local nncd_volume nncd_collision)
+nncd_target_defaults(nncd_planner)
+
+# nncd::profile: the profiler, and the timed index, checker and local planner.
+add_library(nncd_profile STATIC src/profiler.cpp)
+target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision)
+nncd_target_defaults(nncd_profile)
+
 set(NNCD_LIBRARIES nncd_core nncd_space nncd_volume nncd_nn nncd_nn_cgal nncd_nn_factory
-    nncd_collision nncd_local nncd_io nncd_scenario)
+    nncd_collision nncd_local nncd_io nncd_scenario nncd_planner nncd_profile)
 foreach(lib ${NNCD_LIBRARIES})
   string(REPLACE "nncd_" "" area ${lib})
   add_library(nncd::${area} ALIAS ${lib})

@@ -61,3 +61,9 @@ target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/
 
 nncd_test(test_scenario test_scenario.cpp)
 target_link_libraries(test_scenario PRIVATE nncd::scenario)
+
+nncd_test(test_planner_prm test_planner_prm.cpp)
+target_link_libraries(test_planner_prm PRIVATE nncd::planner nncd::scenario nncd::nn_factory)
+
+nncd_test(test_profile test_profile.cpp)
+target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)

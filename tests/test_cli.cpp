@@ -307,3 +307,57 @@ TEST(CliScene, ExportsAnObjWithMFacesAndSummarises) {
 
 }  // namespace
 }  // namespace nncd
+
+namespace nncd {
+namespace {
+
+TEST(CliPlan, PrintsTheDocumentedJson) {
+  const CliResult r = run({"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=2,mu=0.25", "--n", "500"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["planner"], "sprm_star");
+  EXPECT_EQ(json["scenario"], "hypercube:d=2,mu=0.25");
+  EXPECT_EQ(json["dimension"], 2);
+  EXPECT_EQ(json["n"], 500);
+  ASSERT_TRUE(json["solved"].get<bool>());
+  EXPECT_GT(json["cost"].get<double>(), std::sqrt(2.0) - 1e-9);  // no shorter than the straight line
+  EXPECT_EQ(json["path"].front(), nlohmann::json::parse("[0.0, 0.0]"));
+  EXPECT_EQ(json["path"].back(), nlohmann::json::parse("[1.0, 1.0]"));
+  for (const char* key : {"nn", "knn", "rnn", "cd", "lp", "cd_in_lp", "graph", "other", "total"})
+    EXPECT_GE(json["time_s"][key].get<double>(), 0.0) << key;
+  const auto& counts = json["counts"];
+  // sPRM*: one CD per sample (+ start and goal) outside LP, one R-NN query per vertex.
+  EXPECT_EQ(counts["cd"].get<long>() - counts["cd_in_lp"].get<long>(), 502);
+  EXPECT_EQ(counts["rnn"], json["vertices"]);
+  EXPECT_GT(counts["lp"].get<long>(), 0);
+  EXPECT_GT(json["radius"].get<double>(), 0.0);
+  EXPECT_GT(json["clock_overhead_ns"].get<double>(), 0.0);
+  EXPECT_NEAR(json["chi"].get<double>(),
+              (json["time_s"]["nn"].get<double>() + json["time_s"]["knn"].get<double>() +
+               json["time_s"]["rnn"].get<double>()) / json["time_s"]["cd"].get<double>(), 1e-9);
+
+  const CliResult lazy = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "hypercube:d=2,mu=0.25", "--n",
+                              "500", "--connect", "knn"});
+  ASSERT_EQ(lazy.code, 0) << lazy.err;
+  const auto lazy_json = nlohmann::json::parse(lazy.out);
+  EXPECT_TRUE(lazy_json["solved"].get<bool>());
+  EXPECT_LT(lazy_json["counts"]["lp"].get<long>(), counts["lp"].get<long>());
+}
+
+TEST(CliPlan, BadArgumentsExitTwo) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d"}, "rrt_star"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--connect", "all"}, "all"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--res", "0.01", "--step", "0.1"}, "--step"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "octree"}, "octree"},
+      {{"plan", "--planner", "sprm_star"}, "exactly one of"},
+  };
+  for (const auto& [args, needle] : cases) {
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, 2) << needle << " -> " << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " -> " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace nncd

@@ -28,7 +28,8 @@ struct Profile {
   std::array<double, kPrimitiveCount> seconds{};
   std::array<std::uint64_t, kPrimitiveCount> counts{};
   std::uint64_t lp_a = 0, lp_b = 0;  // LP calls labelled A (extension) and B (rewiring)
-  std::uint64_t dist_evals = 0;      // distance evaluations inside NN queries
+  std::uint64_t dist_evals = 0;      // distance evaluations inside NN queries and index upkeep
+  std::uint64_t nn_upkeep = 0;       // build / insert / remove calls: timed into nn, not counted there
   double total_seconds = 0.0;
   double clock_overhead_ns = 0.0;
   std::string timing_notes;  // how short primitives were timed, when not call by call

@@ -1,0 +1,176 @@
+#pragma once
+// What sPRM* and Lazy-sPRM* share: the batch roadmap's vertices and its
+// candidate edges, built with CD on samples and NN only (no LP here).
+//
+//  * Vertices. The start and the goal are checked first (one CD call each);
+//    if either is invalid there is nothing to plan. Then `samples` states
+//    are drawn uniformly (space.sample, Rng seeded by options.seed) and each
+//    is checked exactly once; the valid ones are added to the store. Vertex
+//    v of the roadmap is store id base + v: the start is vertex 0, the goal
+//    vertex 1, the valid samples follow in the order they were drawn. All
+//    ids are then given to the index in one build().
+//  * n. The radius and k use n = the number of roadmap vertices, start and
+//    goal included (Karaman and Frazzoli's n: the free samples the roadmap
+//    is built on), not the number drawn.
+//  * Connection. R-NN: r_n = connection_radius(atoms, n, eta, mu).r_n
+//    (Eq. 1, mu = options.free_measure or the space's measure); with the
+//    heuristic, heuristic_r_n when Sec. 5.3 applies, else r_n. K-NN:
+//    k = min(k_n(d, n), n - 1) nearest other vertices.
+//  * Candidate edges. Each vertex is queried once, in vertex order; an edge
+//    {u, v} found from both ends (always, for R-NN on an exact index) is
+//    reported once, oriented u < v, at the first query that finds it. Its
+//    cost is the distance the index reports (the true distance). K-NN edges
+//    are the symmetric closure (v in knn(u) or u in knn(v)).
+//  * Time limit: sampling stops when it passes (checked every 64 samples),
+//    and so does connecting (checked per vertex); what was built is kept.
+//    Indexing the samples (one build()) is not interrupted.
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "nncd/core/error.hpp"
+#include "nncd/core/rng.hpp"
+#include "nncd/nn/index.hpp"
+#include "nncd/nn/state_store.hpp"
+#include "nncd/planner/deadline.hpp"
+#include "nncd/planner/options.hpp"
+#include "nncd/planner/result.hpp"
+#include "nncd/planner/roadmap.hpp"
+#include "nncd/space/space.hpp"
+#include "nncd/volume/radius.hpp"
+
+namespace nncd {
+
+inline constexpr VertexId kStartVertex = 0;
+inline constexpr VertexId kGoalVertex = 1;
+
+/// The vertices of a batch roadmap in a StateStore.
+struct BatchVertices {
+  bool endpoints_valid = false;  // start and goal passed CD
+  Id base = 0;                   // store id of vertex 0 (the start)
+  std::size_t count = 0;         // vertices, start and goal included
+};
+
+/// How vertices connect: an R-NN radius or a K-NN k (the other is 0).
+struct ConnectionRule {
+  Connection connection = Connection::kRadius;
+  double radius = 0.0;
+  std::size_t k = 0;
+};
+
+/// Checks start and goal, then samples and checks options.samples states.
+template <Space S, class Cd>
+BatchVertices sample_batch_vertices(const S& space, const std::vector<double>& start, const std::vector<double>& goal,
+                                    StateStore& store, Cd& cd, const PlannerOptions& options,
+                                    const Deadline& deadline) {
+  const auto size = static_cast<std::size_t>(space.state_size());
+  if (start.size() != size || goal.size() != size)
+    throw InputError("planner: start and goal need " + std::to_string(size) + " values each");
+  if (store.state_size() != space.state_size())
+    throw InputError("planner: the state store's state size does not match the space");
+
+  BatchVertices out;
+  out.base = static_cast<Id>(store.size());
+  if (!cd.valid(start.data()) || !cd.valid(goal.data())) return out;
+  out.endpoints_valid = true;
+  store.reserve(store.size() + 2 + options.samples);
+  store.add(start.data());
+  store.add(goal.data());
+  Rng rng(options.seed);
+  std::vector<double> sample(size);
+  for (std::size_t i = 0; i < options.samples; ++i) {
+    if (i % 64 == 0 && deadline.passed()) break;
+    space.sample(rng, sample.data());
+    if (cd.valid(static_cast<const double*>(sample.data()))) store.add(sample.data());
+  }
+  out.count = store.size() - out.base;
+  return out;
+}
+
+/// The radius or k for n vertices (see the header comment).
+template <Space S>
+ConnectionRule connection_rule(const S& space, std::size_t n, const PlannerOptions& options) {
+  ConnectionRule rule;
+  rule.connection = options.connection;
+  const double count = static_cast<double>(n < 2 ? 2 : n);
+  if (options.connection == Connection::kKNearest) {
+    const long long k = k_n(space.dimension(), count);
+    rule.k = std::min<std::size_t>(static_cast<std::size_t>(k < 1 ? 1 : k), n > 0 ? n - 1 : 0);
+    return rule;
+  }
+  const ConnectionRadius r =
+      connection_radius(space.atoms(), count, options.eta, options.free_measure > 0 ? options.free_measure : -1.0);
+  rule.radius = options.connection == Connection::kRadiusHeuristic && r.heuristic_applies ? r.heuristic_r_n : r.r_n;
+  return rule;
+}
+
+/// Gives every vertex to the (empty) index in one build().
+inline void index_batch_vertices(NearestNeighbors& nn, const BatchVertices& vertices) {
+  std::vector<Id> ids(vertices.count);
+  for (std::size_t v = 0; v < ids.size(); ++v) ids[v] = vertices.base + static_cast<Id>(v);
+  nn.build(ids);
+}
+
+/// Calls edge(u, v, cost), u < v, once for every candidate edge.
+template <class EdgeFn>
+void for_each_candidate_edge(const NearestNeighbors& nn, const StateStore& store, const BatchVertices& vertices,
+                             const ConnectionRule& rule, const Deadline& deadline, EdgeFn&& edge) {
+  const std::size_t n = vertices.count;
+  // earlier[v]: the vertices u < v whose query already reported {u, v}, in
+  // increasing order (queries run in vertex order), for the dedupe.
+  std::vector<std::vector<VertexId>> earlier(n);
+  std::vector<Neighbor> near;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (deadline.passed()) break;
+    const auto u = static_cast<VertexId>(i);
+    const double* q = store[vertices.base + u];
+    std::size_t limit = near.max_size();
+    if (rule.connection == Connection::kKNearest) {
+      nn.nearest_k(q, rule.k + 1, near);  // + 1: the vertex itself
+      limit = rule.k;
+    } else {
+      nn.within(q, rule.radius, near);
+    }
+    std::size_t taken = 0;
+    for (const Neighbor& nb : near) {
+      const auto v = static_cast<VertexId>(nb.id - vertices.base);
+      if (v == u) continue;
+      if (taken++ == limit) break;
+      if (v > u) {
+        earlier[v].push_back(u);
+        edge(u, v, nb.distance);
+      } else if (!std::binary_search(earlier[u].begin(), earlier[u].end(), v)) {
+        edge(v, u, nb.distance);
+      }
+    }
+    std::vector<VertexId>().swap(earlier[u]);  // not needed past u's query
+  }
+}
+
+/// Copies the path's states and cost into `result`.
+inline void write_path(const RoadmapPath& path, const StateStore& store, const BatchVertices& vertices,
+                       PlannerResult& result) {
+  if (!path.found()) return;
+  result.solved = true;
+  result.cost = path.cost;
+  result.path.clear();
+  const auto size = static_cast<std::size_t>(store.state_size());
+  for (VertexId v : path.vertices) {
+    const double* s = store[vertices.base + v];
+    result.path.emplace_back(s, s + size);
+  }
+}
+
+/// h(v) = distance(v, goal) for A* and LPA* (consistent: costs are distances).
+template <Space S>
+std::vector<double> distance_to_goal(const S& space, const StateStore& store, const BatchVertices& vertices) {
+  std::vector<double> h(vertices.count);
+  const double* goal = store[vertices.base + kGoalVertex];
+  for (std::size_t v = 0; v < h.size(); ++v) h[v] = space.distance(store[vertices.base + static_cast<Id>(v)], goal);
+  return h;
+}
+
+}  // namespace nncd

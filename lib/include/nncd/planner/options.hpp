@@ -1,0 +1,61 @@
+#pragma once
+// What every planner is told: how many samples (or iterations), how to
+// connect (R-NN by Eq. 1, K-NN by k_n, or R-NN with the Sec. 5.3
+// heuristic), eta, the local planner's spacing, the seed, a time limit and
+// mu(X_free). Planners read what applies to them and document it.
+
+#include <cstdint>
+#include <string>
+
+#include "nncd/core/error.hpp"
+#include "nncd/local/discrete_motion.hpp"
+
+namespace nncd {
+
+/// How a vertex finds its neighbours (paper Sec. 2, Eq. 1; Sec. 5.3).
+enum class Connection {
+  kRadius,           // R-NN with r_n of Eq. 1 ("rnn")
+  kKNearest,         // K-NN with k_n = ceil(e (1 + 1/d) log n) ("knn")
+  kRadiusHeuristic,  // R-NN with the Sec. 5.3 radius when it applies, else r_n ("rnn-heuristic")
+};
+
+struct PlannerOptions {
+  /// Uniform samples drawn (batch planners); valid ones become vertices.
+  std::size_t samples = 1000;
+  /// Iterations (incremental planners); batch planners ignore it.
+  std::size_t iterations = 0;
+  Connection connection = Connection::kRadius;
+  /// Eq. 1's tuning factor (K-NN does not use it).
+  double eta = 1.0;
+  /// LP spacing; the planner does not read it (the LP it is given was built
+  /// with it) but records it so that runs are described by their options.
+  MotionSpacing spacing = MotionSpacing::resolution(0.01);
+  std::uint64_t seed = 1;
+  /// Wall-clock seconds for sampling and connecting; 0: none.
+  double time_limit_s = 0;
+  /// mu(X_free) in Eq. 1; 0: the space's measure (an upper bound, which only
+  /// enlarges r_n).
+  double free_measure = 0;
+};
+
+/// "rnn", "knn", "rnn-heuristic"; InputError naming the text otherwise.
+inline Connection parse_connection(const std::string& text) {
+  if (text == "rnn") return Connection::kRadius;
+  if (text == "knn") return Connection::kKNearest;
+  if (text == "rnn-heuristic") return Connection::kRadiusHeuristic;
+  throw InputError("unknown connection '" + text + "': expected rnn, knn or rnn-heuristic");
+}
+
+inline std::string connection_name(Connection connection) {
+  switch (connection) {
+    case Connection::kRadius:
+      return "rnn";
+    case Connection::kKNearest:
+      return "knn";
+    case Connection::kRadiusHeuristic:
+      return "rnn-heuristic";
+  }
+  return "?";
+}
+
+}  // namespace nncd
