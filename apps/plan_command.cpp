@@ -2,12 +2,18 @@
 // counted, printed as one JSON object (issue 5's schema).
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/nn/factory.hpp"
+#include "nncd/planner/fmt_star.hpp"
 #include "nncd/planner/lazy_sprm_star.hpp"
+#include "nncd/planner/lbt_rrt.hpp"
+#include "nncd/planner/mplb.hpp"
+#include "nncd/planner/rrt_star.hpp"
 #include "nncd/planner/sprm_star.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
@@ -20,13 +26,81 @@
 namespace nncd::cli {
 namespace {
 
-// The planners this build has; the others of issue 5 are not there yet.
-const std::vector<std::string> kPlanners = {"sprm_star", "lazy_sprm_star"};
+const std::vector<std::string> kPlanners = {"sprm_star", "lazy_sprm_star", "rrt_star", "lbt_rrt", "fmt_star", "mplb"};
+
+// RRT* and LBT-RRT grow a tree one iteration at a time; the others are
+// batch planners over a number of samples.
+bool incremental(const std::string& planner) { return planner == "rrt_star" || planner == "lbt_rrt"; }
+
+// Progress on stderr for long runs. The planner's CD and LP calls pass
+// through these wrappers, outside the timed regions; every 1024 calls one
+// clock read, and past 3 s (then every 5 s) one line with the counts so far.
+class Progress {
+ public:
+  explicit Progress(const Profiler& profiler) : profiler_(profiler), start_(Clock::now()), next_(start_ + kFirst) {}
+
+  void tick() {
+    if (++calls_ % 1024 != 0) return;
+    const auto now = Clock::now();
+    if (now < next_) return;
+    next_ = now + kEvery;
+    const Profile& p = profiler_.profile();
+    std::fprintf(stderr, "nncd plan: %.0f s, %llu CD (%llu in LP), %llu LP, %llu NN queries\n",
+                 std::chrono::duration<double>(now - start_).count(),
+                 static_cast<unsigned long long>(p.count(Primitive::kCd)),
+                 static_cast<unsigned long long>(p.count(Primitive::kCdInLp)),
+                 static_cast<unsigned long long>(p.count(Primitive::kLp)),
+                 static_cast<unsigned long long>(p.count(Primitive::kNearest) + p.count(Primitive::kKNearest) +
+                                                 p.count(Primitive::kRNearest)));
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static constexpr std::chrono::seconds kFirst{3}, kEvery{5};
+  const Profiler& profiler_;
+  Clock::time_point start_, next_;
+  std::uint64_t calls_ = 0;
+};
+
+template <class Cd>
+struct CdWithProgress {
+  Cd& cd;
+  Progress& progress;
+  bool valid(const double* state) {
+    progress.tick();
+    return cd.valid(state);
+  }
+};
+
+template <class Lp>
+struct LpWithProgress {
+  Lp& lp;
+  Progress& progress;
+  bool valid_motion(const double* a, const double* b, MotionLabel label) {
+    progress.tick();
+    return lp.valid_motion(a, b, label);
+  }
+};
+
+// Runs the named planner (one of kPlanners) with the shared signature.
+template <Space S, class Cd, class Lp, class GraphTimer>
+PlannerResult run_named(const std::string& planner, const S& space, const Problem& problem, NearestNeighbors& nn,
+                        StateStore& store, Cd& cd, Lp& lp, const PlannerOptions& options, GraphTimer&& time_graph) {
+  const auto& start = problem.start;
+  const auto& goal = problem.goal;
+  if (planner == "sprm_star") return sprm_star(space, start, goal, nn, store, cd, lp, options, time_graph);
+  if (planner == "lazy_sprm_star") return lazy_sprm_star(space, start, goal, nn, store, cd, lp, options, time_graph);
+  if (planner == "rrt_star") return rrt_star(space, start, goal, nn, store, cd, lp, options, time_graph);
+  if (planner == "lbt_rrt") return lbt_rrt(space, start, goal, nn, store, cd, lp, options, time_graph);
+  if (planner == "fmt_star") return fmt_star(space, start, goal, nn, store, cd, lp, options, time_graph);
+  return mplb(space, start, goal, nn, store, cd, lp, options, time_graph);
+}
 
 struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl";
   long long n = 1000, iterations = -1;
+  bool n_given = false;
   double eta = 1.0, res = -1.0, step = -1.0, time_limit = 0.0;
   std::uint64_t seed = 1;
 };
@@ -72,12 +146,19 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     for (const std::string& p : kPlanners) known += (known.empty() ? "" : ", ") + p;
     throw InputError("--planner: '" + args.planner + "' is not available; expected one of: " + known);
   }
-  if (args.iterations >= 0) throw InputError("--iterations applies to the incremental planners; use --n");
   if (args.res >= 0.0 && args.step >= 0.0) throw InputError("give at most one of --res, --step");
-  if (args.n < 1) throw InputError("--n: expected a positive number of samples");
+  const bool tree = incremental(args.planner);
+  if (args.iterations >= 0 && !tree)
+    throw InputError("--iterations applies to rrt_star and lbt_rrt; " + args.planner + " takes --n samples");
+  if (args.iterations >= 0 && args.n_given)
+    throw InputError("give at most one of --n, --iterations (for " + args.planner + " they are the same)");
+  const long long n = args.iterations >= 0 ? args.iterations : args.n;
+  if (n < 1) throw InputError(args.iterations >= 0 ? "--iterations: expected a positive number"
+                                                   : "--n: expected a positive number of samples");
   const Problem problem = args.problem.load();
   PlannerOptions options;
-  options.samples = static_cast<std::size_t>(args.n);
+  options.samples = static_cast<std::size_t>(n);
+  if (tree) options.iterations = static_cast<std::size_t>(n);
   options.connection = parse_connection(args.connect);
   options.eta = args.eta;
   options.seed = args.seed;
@@ -88,11 +169,13 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker));
 
   return with_problem_space(problem, [&](const auto& space) {
-    // random_grid needs its radius up front: r_n at the number of samples
-    // drawn (an upper bound of the planner's, which counts valid ones).
+    // random_grid is built for one radius, up front: the query radius at
+    // n = samples + 2 (the most vertices a run can have; the planner's own
+    // radius, at its n, is no smaller). K-NN gives it r_n there.
     NnBackendOptions nn_options;
-    nn_options.random_grid.radius =
-        connection_radius(space.atoms(), static_cast<double>(options.samples + 2), options.eta, -1.0).r_n;
+    PlannerOptions grid_rule = options;
+    if (grid_rule.connection == Connection::kKNearest) grid_rule.connection = Connection::kRadius;
+    nn_options.random_grid.radius = ConnectionSchedule(space, grid_rule, options.samples + 2).at(options.samples + 2).query_radius;
     StateStore store(space.state_size());
     const std::unique_ptr<NearestNeighbors> raw = make_index(args.nn, space, store, nn_options);
     Profiler profiler(true);
@@ -104,11 +187,12 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     TimedChecker cd(*checker, profiler, probes);
     TimedMotionValidator lp(space, cd, options.spacing, profiler);
     auto time_graph = [&](auto&& body) { profiler.time(Primitive::kGraph, body); };
+    Progress progress(profiler);
+    CdWithProgress<TimedChecker> cd_progress{cd, progress};
+    LpWithProgress<decltype(lp)> lp_progress{lp, progress};
     profiler.start();
     const PlannerResult result =
-        args.planner == "sprm_star"
-            ? sprm_star(space, problem.start, problem.goal, nn, store, cd, lp, options, time_graph)
-            : lazy_sprm_star(space, problem.start, problem.goal, nn, store, cd, lp, options, time_graph);
+        run_named(args.planner, space, problem, nn, store, cd_progress, lp_progress, options, time_graph);
     profiler.stop();
 
     nlohmann::ordered_json json;
@@ -116,6 +200,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["scenario"] = problem.name;
     json["dimension"] = dimension_of(parse_space_spec(problem.space).atoms());
     json["n"] = options.samples;
+    if (tree) json["iterations"] = options.iterations;
     json["solved"] = result.solved;
     json["cost"] = result.solved ? nlohmann::json(result.cost) : nlohmann::json(nullptr);
     json["path"] = result.path;
@@ -134,10 +219,13 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
 void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = parent.add_subcommand("plan", "Run a planner with every primitive timed; one JSON object");
-  cmd->add_option("--planner", args->planner, "sprm_star or lazy_sprm_star")->required();
+  cmd->add_option("--planner", args->planner, "sprm_star, lazy_sprm_star, rrt_star, lbt_rrt, fmt_star or mplb")
+      ->required();
   args->problem.add_to(*cmd);
-  cmd->add_option("--n", args->n, "samples (default 1000)");
-  cmd->add_option("--iterations", args->iterations, "iterations (incremental planners)");
+  cmd->add_option_function<long long>(
+      "--n", [args](long long n) { args->n = n, args->n_given = true; },
+      "samples (batch planners) or iterations (rrt_star, lbt_rrt); default 1000");
+  cmd->add_option("--iterations", args->iterations, "iterations of rrt_star / lbt_rrt (the same as --n for them)");
   cmd->add_option("--connect", args->connect, "rnn (default), knn or rnn-heuristic");
   cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--res", args->res, "LP resolution, a fraction of the space's extent (default 0.01)");

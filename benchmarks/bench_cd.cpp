@@ -25,9 +25,8 @@
 
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/local/discrete_motion.hpp"
-#include "nncd/scenario/omplapp_problem.hpp"
 #include "nncd/scenario/problem_space.hpp"
-#include "nncd/scenario/scenario.hpp"
+#include "bench_problems.hpp"
 #include "peers/omplapp_fcl.hpp"
 
 namespace nncd::bench {
@@ -46,13 +45,6 @@ const std::vector<std::string> kScenarios = {
     // OMPL.app-format problems of data/problems, loaded through assimp.
     "cfg:wall_hole",                 "cfg:l_slot",                    "cfg:maze_planar",
 };
-
-// A scenario spec, or cfg:<name> for data/problems/<name>.cfg.
-Problem load_problem(const std::string& spec) {
-  if (spec.rfind("cfg:", 0) == 0)
-    return load_omplapp_problem(std::string(NNCD_DATA_DIR) + "/problems/" + spec.substr(4) + ".cfg");
-  return make_scenario(spec);
-}
 
 // A scenario with its pose pool, built once per run.
 struct Workload {
@@ -184,13 +176,7 @@ void run_lp(benchmark::State& state, const std::string& spec, const std::string&
 
 template <class F>
 void add(const std::string& name, F body) {
-  benchmark::RegisterBenchmark(name.c_str(), [body](benchmark::State& state) {
-    try {
-      body(state);
-    } catch (const std::exception& e) {  // one bad family must not end the run
-      state.SkipWithError(e.what());
-    }
-  })->Unit(benchmark::kMicrosecond);
+  add_guarded(name, std::move(body))->Unit(benchmark::kMicrosecond);
 }
 
 const bool registered = [] {

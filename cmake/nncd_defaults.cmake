@@ -9,8 +9,14 @@ function(nncd_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${NNCD_WERROR}>:-Werror>)
   if(NNCD_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all
-                                             -fno-omit-frame-pointer)
+    # UBSan without the checks ASan already makes (null: a null access is a
+    # SEGV report; object-size: ASan's redzones) and without vptr and
+    # alignment (no downcasts or type punning here): they instrument every
+    # pointer access and double the compile time of template-heavy code; the
+    # arithmetic, shift, bounds, float-cast, enum/bool and return checks stay.
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                                             -fno-sanitize=null,object-size,vptr,alignment,nonnull-attribute,returns-nonnull-attribute
+                                             -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -62,8 +62,14 @@ target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/
 nncd_test(test_scenario test_scenario.cpp)
 target_link_libraries(test_scenario PRIVATE nncd::scenario)
 
-nncd_test(test_planner_prm test_planner_prm.cpp)
+nncd_test(test_planner_prm test_planner_prm.cpp test_planner_connection.cpp)
 target_link_libraries(test_planner_prm PRIVATE nncd::planner nncd::scenario nncd::nn_factory)
+
+nncd_test(test_planner_rrt test_planner_rrt.cpp)
+target_link_libraries(test_planner_rrt PRIVATE nncd::planner nncd::scenario nncd::nn_factory)
+
+nncd_test(test_planner_fmt test_planner_fmt.cpp)
+target_link_libraries(test_planner_fmt PRIVATE nncd::planner nncd::scenario nncd::nn_factory)
 
 nncd_test(test_profile test_profile.cpp)
 target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)

@@ -344,9 +344,43 @@ TEST(CliPlan, PrintsTheDocumentedJson) {
   EXPECT_LT(lazy_json["counts"]["lp"].get<long>(), counts["lp"].get<long>());
 }
 
+// Every planner of the issue through the CLI, with every connection scheme:
+// solved on the unit square, a path from start to goal, the counts the
+// structure implies, iterations for the tree planners.
+TEST(CliPlan, EveryPlannerWithEveryConnectionScheme) {
+  for (const char* planner : {"sprm_star", "lazy_sprm_star", "rrt_star", "lbt_rrt", "fmt_star", "mplb"})
+    for (const char* connect : {"rnn", "knn", "rnn-heuristic"}) {
+      SCOPED_TRACE(std::string(planner) + " " + connect);
+      const bool tree = std::string(planner).find("rrt") != std::string::npos;
+      const CliResult r = run({"plan", "--planner", planner, "--scenario", "hypercube:d=2,mu=0.25", "--connect",
+                               connect, tree ? "--iterations" : "--n", tree ? "2000" : "600", "--eta", "1.5"});
+      ASSERT_EQ(r.code, 0) << r.err;
+      const auto json = nlohmann::json::parse(r.out);
+      EXPECT_EQ(json["planner"], planner);
+      EXPECT_EQ(json["connect"], connect);
+      ASSERT_TRUE(json["solved"].get<bool>());
+      EXPECT_GE(json["cost"].get<double>(), 2.0 * std::hypot(0.25, 0.75) - 1e-9);
+      EXPECT_EQ(json["path"].front(), nlohmann::json::parse("[0.0, 0.0]"));
+      EXPECT_EQ(json["path"].back(), nlohmann::json::parse("[1.0, 1.0]"));
+      EXPECT_EQ(json.contains("iterations"), tree);
+      EXPECT_EQ(json.contains("radius"), std::string(connect) != "knn");
+      EXPECT_GT(json["counts"]["cd"].get<long>(), 0);
+      EXPECT_GT(json["counts"]["lp"].get<long>(), 0);
+      EXPECT_GE(json["counts"]["cd"].get<long>(), json["counts"]["cd_in_lp"].get<long>());
+      if (tree) {
+        EXPECT_GT(json["counts"]["nn"].get<long>(), 0);
+        EXPECT_EQ(json["counts"]["lp"].get<long>(),
+                  json["counts"]["lp_a"].get<long>() + json["counts"]["lp_b"].get<long>());
+      }
+    }
+}
+
 TEST(CliPlan, BadArgumentsExitTwo) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d"}, "rrt_star"},
+      {{"plan", "--planner", "prm", "--scenario", "grid3d"}, "'prm' is not available"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--iterations", "100"}, "--iterations"},
+      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--n", "10", "--iterations", "100"}, "--n"},
+      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--iterations", "0"}, "--iterations"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--connect", "all"}, "all"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--res", "0.01", "--step", "0.1"}, "--step"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "octree"}, "octree"},

@@ -32,44 +32,19 @@
 #include "nncd/scenario/scenario.hpp"
 #include "nncd/space/euclidean.hpp"
 #include "nncd/volume/radius.hpp"
+#include "planner_fixtures.hpp"
 
 namespace nncd {
 
-// For gtest's parameter names (ADL finds it next to Connection).
-void PrintTo(Connection c, std::ostream* os);
-void PrintTo(Connection c, std::ostream* os) { *os << connection_name(c); }
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using namespace testing_planners;
+
 
 enum class Planner { kSprm, kLazy };
 
 const char* planner_name(Planner p) { return p == Planner::kSprm ? "sprm_star" : "lazy_sprm_star"; }
-
-struct CountingChecker {
-  Checker& inner;
-  std::uint64_t calls = 0;
-  bool valid(const double* s) {
-    ++calls;
-    return inner.valid(s);
-  }
-};
-
-// Records every LP call as a pair of store ids, with its answer.
-template <class Lp>
-struct RecordingLp {
-  Lp& inner;
-  const StateStore& store;
-  std::vector<std::array<Id, 2>> asked;
-  std::vector<bool> answers;
-  bool valid_motion(const double* a, const double* b, MotionLabel label) {
-    const auto id = [&](const double* s) { return static_cast<Id>((s - store[0]) / store.state_size()); };
-    asked.push_back({id(a), id(b)});
-    answers.push_back(inner.valid_motion(a, b, label));
-    return answers.back();
-  }
-};
 
 struct PlanRun {
   PlannerResult result;
@@ -79,23 +54,6 @@ struct PlanRun {
   std::vector<std::vector<double>> states;  // the store after the run
   int graph_calls = 0;
 };
-
-PlannerOptions options_for(std::size_t samples, Connection connection, std::uint64_t seed = 1) {
-  PlannerOptions o;
-  o.samples = samples;
-  o.connection = connection;
-  o.seed = seed;
-  return o;
-}
-
-// The margin that makes the planner's discrete LP safe (Sec. 4.4): a point
-// robot in R^d moves 1 per unit distance; scenes by their robots.
-template <class S>
-double safe_margin(const Problem& problem, const S& space, const PlannerOptions& options) {
-  const double segment = options.spacing.segment_length(space.extent());
-  const double l = problem.scene ? displacement_per_distance(*problem.scene, 1.0, 1.0) : 1.0;
-  return inflation_margin(l, segment);
-}
 
 PlanRun run_planner(Planner planner, const Problem& problem, const PlannerOptions& options,
                     const std::string& backend = "kd_tree") {
@@ -122,34 +80,6 @@ PlanRun run_planner(Planner planner, const Problem& problem, const PlannerOption
     for (std::size_t i = 0; i < store.size(); ++i)
       run.states.emplace_back(store[static_cast<Id>(i)], store[static_cast<Id>(i)] + store.state_size());
     return run;
-  });
-}
-
-// The independent check: a fresh, uninflated checker at 1/20 of the
-// planner's spacing along every segment; start and goal the problem's; the
-// cost the sum of the segments' distances.
-void expect_valid_path(const Problem& problem, const PlannerOptions& options, const PlannerResult& result) {
-  ASSERT_TRUE(result.solved);
-  ASSERT_GE(result.path.size(), 2u);
-  EXPECT_EQ(result.path.front(), problem.start);
-  EXPECT_EQ(result.path.back(), problem.goal);
-  with_problem_space(problem, [&](const auto& space) {
-    const auto checker = problem.make_checker();
-    const double step = options.spacing.segment_length(space.extent()) / 20.0;
-    std::vector<double> s(static_cast<std::size_t>(space.state_size()));
-    double cost = 0.0;
-    for (std::size_t i = 0; i + 1 < result.path.size(); ++i) {
-      const double* a = result.path[i].data();
-      const double* b = result.path[i + 1].data();
-      const double d = space.distance(a, b);
-      cost += d;
-      const int n = std::max(1, static_cast<int>(std::ceil(d / step)));
-      for (int j = 0; j <= n; ++j) {
-        space.interpolate(a, b, static_cast<double>(j) / n, s.data());
-        ASSERT_TRUE(checker->valid(s.data())) << "segment " << i << " at " << j << "/" << n;
-      }
-    }
-    EXPECT_NEAR(result.cost, cost, 1e-9 * std::max(1.0, cost));
   });
 }
 
@@ -185,9 +115,7 @@ std::string case_name(const testing::TestParamInfo<PrmSolves::ParamType>& info) 
   const auto& [planner, connection, c] = info.param;
   std::string name = std::string(planner_name(planner)) + "_" + connection_name(connection) + "_" + c.scenario + "_n" +
                      std::to_string(c.samples);
-  for (char& ch : name)
-    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-  return name;
+  return test_name(name);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -204,7 +132,7 @@ INSTANTIATE_TEST_SUITE_P(
 // these small roadmaps disconnected, so the heuristic is not asked to solve.
 INSTANTIATE_TEST_SUITE_P(Scenes, PrmSolves,
                          testing::Combine(testing::Values(Planner::kSprm, Planner::kLazy),
-                                          testing::Values(Connection::kRadius, Connection::kKNearest),
+                                          testing::Values(Connection::kRadius, Connection::kKNearest, Connection::kRadiusHeuristic),
                                           testing::Values(Case{"cubicles:robots=1", 1000, 0.002},
                                                           Case{"grid3d:cells=1", 4000, 0.01})),
                          case_name);
@@ -393,6 +321,29 @@ TEST(Prm, CostImprovesWithNOnAverage) {
     }
 }
 
+// Two robots in the 100-unit random-polygons world: at this n, SO(2)
+// saturates and R^2 x R^2 alone has the larger radius, so the heuristic
+// projects (Sec. 5.3) and connects more than plain R-NN does.
+TEST(Prm, HeuristicProjectsOntoTranslationsWhereThatEnlargesTheBall) {
+  const Problem problem = make_scenario("random_polygons:robots=2");
+  PlannerOptions options = options_for(2000, Connection::kRadius);
+  options.spacing = MotionSpacing::resolution(0.002);  // a thin inflation margin
+  const PlanRun plain = run_planner(Planner::kLazy, problem, options);
+  options.connection = Connection::kRadiusHeuristic;
+  const PlanRun heuristic = run_planner(Planner::kLazy, problem, options);
+  with_problem_space(problem, [&](const auto& space) {
+    const double n = static_cast<double>(heuristic.result.vertices);
+    const ConnectionRadius r = connection_radius(space.atoms(), n, 1.0);
+    ASSERT_TRUE(r.heuristic_applies);
+    EXPECT_EQ(r.effective_space, "R2:1^2");
+    EXPECT_EQ(plain.result.radius, r.r_n);
+    EXPECT_EQ(heuristic.result.radius, r.heuristic_r_n);
+    EXPECT_GT(heuristic.result.radius, plain.result.radius);
+  });
+  EXPECT_GT(heuristic.result.edges, plain.result.edges);
+  expect_valid_path(problem, options, heuristic.result);
+}
+
 TEST(Prm, SameSeedSamePathOtherSeedOtherPath) {
   const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
   for (Planner planner : {Planner::kSprm, Planner::kLazy})
@@ -425,11 +376,11 @@ TEST(Prm, RadiusIsTheVolumeModulesRn) {
         EXPECT_EQ(plain.result.radius, r.r_n);
         options.connection = Connection::kRadiusHeuristic;
         const PlanRun heuristic = run_planner(Planner::kLazy, problem, options);
-        EXPECT_EQ(heuristic.result.radius, r.heuristic_applies ? r.heuristic_r_n : r.r_n);
+        EXPECT_EQ(heuristic.result.radius, r.heuristic_applies && r.heuristic_r_n > r.r_n ? r.heuristic_r_n : r.r_n);
         options.free_measure = 0.5 * space.measure();
         const PlanRun measured = run_planner(Planner::kSprm, problem, options);
         const ConnectionRadius rm = connection_radius(space.atoms(), n, eta, options.free_measure);
-        EXPECT_EQ(measured.result.radius, rm.heuristic_applies ? rm.heuristic_r_n : rm.r_n);
+        EXPECT_EQ(measured.result.radius, rm.heuristic_applies && rm.heuristic_r_n > rm.r_n ? rm.heuristic_r_n : rm.r_n);
       }
     });
   }

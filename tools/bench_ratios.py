@@ -11,8 +11,11 @@ same moment.
   tools/bench_ratios.py results/nn.json --peer ompl_gnat [--variants kd_tree,gnat]
   tools/bench_ratios.py results/nn.json --peer nanoflann --markdown
   tools/bench_ratios.py results/nn.json --peer ompl_gnat --best linear,kd_tree,gnat,cgal_kd
+  tools/bench_ratios.py results/chi.json --peer ompl_PRMstar --variants sprm_star --counters chi,solved
 
 With --best, each group shows only the fastest of the listed variants.
+With --counters, each row also shows those counters' medians over the
+repetitions, the variant's then the peer's (e.g. chi for the Chi family).
 """
 import argparse
 import json
@@ -26,9 +29,10 @@ from collections import defaultdict
 VARIANT_FIELD = {"CD": 2, "LP": 2}
 
 
-def load(path):
+def load(path, counter_names=()):
     runs = json.load(open(path))["benchmarks"]
     times = defaultdict(list)
+    counters = defaultdict(lambda: defaultdict(list))
     units = {}
     for b in runs:
         if b.get("run_type") == "aggregate" or b.get("error_occurred"):
@@ -36,8 +40,13 @@ def load(path):
         name = b.get("run_name", b["name"])
         times[name].append(b["real_time"])
         units[name] = b.get("time_unit", "ns")
+        for c in counter_names:
+            if c in b:
+                counters[name][c].append(b[c])
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
-    return {n: statistics.median(t) * scale[units[n]] for n, t in times.items()}, {n: len(t) for n, t in times.items()}
+    medians = {n: statistics.median(t) * scale[units[n]] for n, t in times.items()}
+    counter_medians = {n: {c: statistics.median(v) for c, v in cs.items()} for n, cs in counters.items()}
+    return medians, {n: len(t) for n, t in times.items()}, counter_medians
 
 
 def main():
@@ -46,9 +55,11 @@ def main():
     ap.add_argument("--peer", required=True, help="variant every other is compared with")
     ap.add_argument("--variants", default="", help="comma-separated variants to show (default: all)")
     ap.add_argument("--best", default="", help="comma-separated variants: show only the fastest per group")
+    ap.add_argument("--counters", default="", help="comma-separated counters to show for variant and peer")
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args()
-    median, reps = load(args.json)
+    counter_names = [c for c in args.counters.split(",") if c]
+    median, reps, counters = load(args.json, counter_names)
     groups = defaultdict(dict)
     for name, t in median.items():
         parts = name.split("/")
@@ -57,32 +68,40 @@ def main():
         at = VARIANT_FIELD.get(parts[0], 1)
         area, variant = parts[0], parts[at]
         rest = "/".join(parts[1:at] + parts[at + 1:])
-        groups[(area, rest)][variant] = (t, reps[name])
+        groups[(area, rest)][variant] = (t, reps[name], counters.get(name, {}))
     wanted = [v for v in args.variants.split(",") if v]
     best = [v for v in args.best.split(",") if v]
     rows = []
     for (area, rest), variants in sorted(groups.items()):
         if args.peer not in variants:
             continue
-        peer_t, _ = variants[args.peer]
+        peer_t, _, peer_c = variants[args.peer]
         group = []
-        for variant, (t, n) in sorted(variants.items()):
+        for variant, (t, n, c) in sorted(variants.items()):
             if variant == args.peer or (wanted and variant not in wanted) or (best and variant not in best):
                 continue
-            group.append((area, rest, variant, t, peer_t, peer_t / t, n))
+            shown = [(c.get(name), peer_c.get(name)) for name in counter_names]
+            group.append((area, rest, variant, t, peer_t, peer_t / t, n, shown))
         if best and group:
             group = [min(group, key=lambda row: row[3])]
         rows.extend(group)
     if not rows:
         sys.exit(f"no group has both the peer {args.peer!r} and another variant")
     if args.markdown:
-        print(f"| benchmark | variant | time | {args.peer} | speed-up | reps |")
-        print("|---|---|---|---|---|---|")
-        for area, rest, variant, t, pt, ratio, n in rows:
-            print(f"| {area}/{rest} | {variant} | {fmt(t)} | {fmt(pt)} | {ratio:.2f}x | {n} |")
+        extra = "".join(f" {c} | {c} ({args.peer}) |" for c in counter_names)
+        print(f"| benchmark | variant | time | {args.peer} | speed-up | reps |{extra}")
+        print("|---|---|---|---|---|---|" + "---|---|" * len(counter_names))
+        for area, rest, variant, t, pt, ratio, n, shown in rows:
+            cells = "".join(f" {num(v)} | {num(p)} |" for v, p in shown)
+            print(f"| {area}/{rest} | {variant} | {fmt(t)} | {fmt(pt)} | {ratio:.2f}x | {n} |{cells}")
     else:
-        for area, rest, variant, t, pt, ratio, n in rows:
-            print(f"{area}/{rest:32s} {variant:12s} {fmt(t):>10s}  {args.peer} {fmt(pt):>10s}  x{ratio:6.2f}  ({n} reps)")
+        for area, rest, variant, t, pt, ratio, n, shown in rows:
+            cells = "".join(f"  {c} {num(v)} / {num(p)}" for c, (v, p) in zip(counter_names, shown))
+            print(f"{area}/{rest:32s} {variant:12s} {fmt(t):>10s}  {args.peer} {fmt(pt):>10s}  x{ratio:6.2f}  ({n} reps){cells}")
+
+
+def num(value):
+    return "-" if value is None else f"{value:.3g}"
 
 
 def fmt(seconds):

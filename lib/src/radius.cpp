@@ -67,7 +67,10 @@ ConnectionRadius connection_radius(const std::vector<Atom>& atoms, double n, dou
       if (a.weight * a.extent() > smallest * (1.0 + 1e-12)) rest.push_back(a);
     if (rest.empty()) break;
     kept = std::move(rest);
-    r = radius_rn(dimension_of(kept), free_fraction * measure_of(kept), unit_ball_volume(kept), eta, n);
+    out.effective_dimension = dimension_of(kept);
+    out.effective_measure = free_fraction * measure_of(kept);
+    out.effective_unit_ball_volume = unit_ball_volume(kept);
+    r = radius_rn(out.effective_dimension, out.effective_measure, out.effective_unit_ball_volume, eta, n);
     out.heuristic_applies = true;
   }
   if (out.heuristic_applies) {

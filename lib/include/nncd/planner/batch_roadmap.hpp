@@ -12,10 +12,10 @@
 //  * n. The radius and k use n = the number of roadmap vertices, start and
 //    goal included (Karaman and Frazzoli's n: the free samples the roadmap
 //    is built on), not the number drawn.
-//  * Connection. R-NN: r_n = connection_radius(atoms, n, eta, mu).r_n
-//    (Eq. 1, mu = options.free_measure or the space's measure); with the
-//    heuristic, heuristic_r_n when Sec. 5.3 applies, else r_n. K-NN:
-//    k = min(k_n(d, n), n - 1) nearest other vertices.
+//  * Connection (connection.hpp): a ConnectionSchedule decided at this n.
+//    R-NN: r_n of Eq. 1 (mu = options.free_measure or the space's measure);
+//    with the heuristic, when Sec. 5.3 applies, the projected ball of
+//    radius r_X1(n) in X1. K-NN: k = min(k_n(d, n), n - 1) nearest others.
 //  * Candidate edges. Each vertex is queried once, in vertex order; an edge
 //    {u, v} found from both ends (always, for R-NN on an exact index) is
 //    reported once, oriented u < v, at the first query that finds it. Its
@@ -35,12 +35,12 @@
 #include "nncd/core/rng.hpp"
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/state_store.hpp"
+#include "nncd/planner/connection.hpp"
 #include "nncd/planner/deadline.hpp"
 #include "nncd/planner/options.hpp"
 #include "nncd/planner/result.hpp"
 #include "nncd/planner/roadmap.hpp"
 #include "nncd/space/space.hpp"
-#include "nncd/volume/radius.hpp"
 
 namespace nncd {
 
@@ -52,13 +52,6 @@ struct BatchVertices {
   bool endpoints_valid = false;  // start and goal passed CD
   Id base = 0;                   // store id of vertex 0 (the start)
   std::size_t count = 0;         // vertices, start and goal included
-};
-
-/// How vertices connect: an R-NN radius or a K-NN k (the other is 0).
-struct ConnectionRule {
-  Connection connection = Connection::kRadius;
-  double radius = 0.0;
-  std::size_t k = 0;
 };
 
 /// Checks start and goal, then samples and checks options.samples states.
@@ -90,20 +83,11 @@ BatchVertices sample_batch_vertices(const S& space, const std::vector<double>& s
   return out;
 }
 
-/// The radius or k for n vertices (see the header comment).
-template <Space S>
-ConnectionRule connection_rule(const S& space, std::size_t n, const PlannerOptions& options) {
-  ConnectionRule rule;
-  rule.connection = options.connection;
-  const double count = static_cast<double>(n < 2 ? 2 : n);
-  if (options.connection == Connection::kKNearest) {
-    const long long k = k_n(space.dimension(), count);
-    rule.k = std::min<std::size_t>(static_cast<std::size_t>(k < 1 ? 1 : k), n > 0 ? n - 1 : 0);
-    return rule;
-  }
-  const ConnectionRadius r =
-      connection_radius(space.atoms(), count, options.eta, options.free_measure > 0 ? options.free_measure : -1.0);
-  rule.radius = options.connection == Connection::kRadiusHeuristic && r.heuristic_applies ? r.heuristic_r_n : r.r_n;
+/// The rule at the roadmap's n vertices (connection.hpp), k capped by the
+/// n - 1 other vertices there are.
+inline ConnectionRule batch_rule(const ConnectionSchedule& schedule, std::size_t n) {
+  ConnectionRule rule = schedule.at(n);
+  if (rule.connection == Connection::kKNearest) rule.k = std::min(rule.k, n > 0 ? n - 1 : 0);
   return rule;
 }
 
@@ -127,13 +111,8 @@ void for_each_candidate_edge(const NearestNeighbors& nn, const StateStore& store
     if (deadline.passed()) break;
     const auto u = static_cast<VertexId>(i);
     const double* q = store[vertices.base + u];
-    std::size_t limit = near.max_size();
-    if (rule.connection == Connection::kKNearest) {
-      nn.nearest_k(q, rule.k + 1, near);  // + 1: the vertex itself
-      limit = rule.k;
-    } else {
-      nn.within(q, rule.radius, near);
-    }
+    connection_neighbors(nn, q, rule, near, 1);  // + 1: the vertex itself (K-NN)
+    const std::size_t limit = rule.connection == Connection::kKNearest ? rule.k : near.max_size();
     std::size_t taken = 0;
     for (const Neighbor& nb : near) {
       const auto v = static_cast<VertexId>(nb.id - vertices.base);

@@ -21,8 +21,9 @@
 //    shortest among a superset of sPRM*'s edges), at a fraction of the LP
 //    calls.
 //  * result.edges: edges left in the roadmap (valid or unchecked).
-//  * The time limit bounds sampling and connecting; the lazy search then
-//    runs to its end on what was built.
+//  * The time limit bounds the whole run: sampling, connecting, and the
+//    lazy loop (polled once per path checked); a run stopped in the loop
+//    returns not solved, as no path of it was fully checked.
 
 #include <cstdint>
 #include <optional>
@@ -43,7 +44,8 @@ PlannerResult lazy_sprm_star(const S& space, const std::vector<double>& start, c
   const BatchVertices vertices = sample_batch_vertices(space, start, goal, store, cd, options, deadline);
   if (!vertices.endpoints_valid) return result;
   result.vertices = vertices.count;
-  const ConnectionRule rule = connection_rule(space, vertices.count, options);
+  const ConnectionSchedule schedule(space, options, vertices.count);
+  const ConnectionRule rule = batch_rule(schedule, vertices.count);
   result.radius = rule.radius;
   result.k = rule.k;
 
@@ -60,6 +62,10 @@ PlannerResult lazy_sprm_star(const S& space, const std::vector<double>& start, c
     if (search->compute()) path = search->path();
   });
   while (path.found()) {
+    if (deadline.passed()) {
+      path = RoadmapPath{};
+      break;
+    }
     std::optional<EdgeId> invalid;
     for (const EdgeId e : path.edges) {
       if (known_valid[e]) continue;

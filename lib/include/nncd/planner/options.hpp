@@ -36,6 +36,17 @@ struct PlannerOptions {
   /// mu(X_free) in Eq. 1; 0: the space's measure (an upper bound, which only
   /// enlarges r_n).
   double free_measure = 0;
+
+  // --- tree planners (RRT*, LBT-RRT) ---
+  /// Steering range: a new state is at most this far from its nearest tree
+  /// state; 0: OMPL's default, 0.2 x the space's extent.
+  double range = 0;
+  /// Probability of steering towards the goal instead of a uniform sample
+  /// (OMPL's default 0.05).
+  double goal_bias = 0.05;
+  /// LBT-RRT's approximation factor: the path is within 1 + epsilon of the
+  /// optimum in the roadmap its lower-bound tree keeps.
+  double epsilon = 0.4;
 };
 
 /// "rnn", "knn", "rnn-heuristic"; InputError naming the text otherwise.

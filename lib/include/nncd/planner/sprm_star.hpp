@@ -38,7 +38,8 @@ PlannerResult sprm_star(const S& space, const std::vector<double>& start, const 
   const BatchVertices vertices = sample_batch_vertices(space, start, goal, store, cd, options, deadline);
   if (!vertices.endpoints_valid) return result;
   result.vertices = vertices.count;
-  const ConnectionRule rule = connection_rule(space, vertices.count, options);
+  const ConnectionSchedule schedule(space, options, vertices.count);
+  const ConnectionRule rule = batch_rule(schedule, vertices.count);
   result.radius = rule.radius;
   result.k = rule.k;
 

@@ -39,6 +39,11 @@ struct ConnectionRadius {
   double heuristic_r_n = 0.0;
   std::vector<Atom> effective_atoms;  // the factors kept, offsets as in the full state
   std::string effective_space;        // their spec, e.g. "R3:1"
+  // Eq. 1's ingredients in the projection (heuristic_r_n is radius_rn() of
+  // these), so that a planner can recompute the projected radius as n grows.
+  int effective_dimension = 0;
+  double effective_measure = 0.0;           // free fraction x mu(X1)
+  double effective_unit_ball_volume = 0.0;  // zeta of X1
 };
 
 /// Everything Eq. 1 and Sec. 5.3 say for `atoms`, n samples and eta.
