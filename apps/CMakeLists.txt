@@ -7,6 +7,8 @@ add_library(nncd_cli STATIC cli.cpp radius_command.cpp nn_command.cpp collide_co
 target_include_directories(nncd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nncd_cli PUBLIC nncd::volume nncd::nn_factory nncd::io nncd::scenario nncd::planner nncd::profile PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
 nncd_target_defaults(nncd_cli)
+# Every command parses these two large header-only libraries: parse them once.
+target_precompile_headers(nncd_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 
 add_executable(nncd main.cpp)
 target_link_libraries(nncd PRIVATE nncd_cli)

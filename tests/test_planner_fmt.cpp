@@ -227,6 +227,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FmtSolves,
                                           testing::Values(Case{"cubicles:robots=1", 1000, 0.002, 3},
                                                           Case{"grid3d:cells=1", 4000, 0.01, 3})),
                          case_name);
+
+// One planar robot among ten random polygons (SE(2)): every scheme.
+INSTANTIATE_TEST_SUITE_P(Polygons, FmtSolves,
+                         testing::Combine(testing::Values(Planner::kFmt, Planner::kMplb),
+                                          testing::Values(Connection::kRadius, Connection::kKNearest,
+                                                          Connection::kRadiusHeuristic),
+                                          testing::Values(Case{"random_polygons:robots=1,polygons=10", 1000, 0.002, 3})),
+                         case_name);
 INSTANTIATE_TEST_SUITE_P(ScenesFmtKnn, FmtSolves,
                          testing::Combine(testing::Values(Planner::kFmt), testing::Values(Connection::kKNearest),
                                           testing::Values(Case{"cubicles:robots=1", 1000, 0.002, 3},

@@ -137,6 +137,15 @@ INSTANTIATE_TEST_SUITE_P(Scenes, PrmSolves,
                                                           Case{"grid3d:cells=1", 4000, 0.01})),
                          case_name);
 
+// One planar robot among ten random polygons (SE(2), the paper's Fig. 2b
+// family with one robot): every connection scheme.
+INSTANTIATE_TEST_SUITE_P(Polygons, PrmSolves,
+                         testing::Combine(testing::Values(Planner::kSprm, Planner::kLazy),
+                                          testing::Values(Connection::kRadius, Connection::kKNearest,
+                                                          Connection::kRadiusHeuristic),
+                                          testing::Values(Case{"random_polygons:robots=1,polygons=10", 1000, 0.002})),
+                         case_name);
+
 // ---- counts --------------------------------------------------------------
 
 double dist_l2(const std::vector<double>& a, const std::vector<double>& b) {

@@ -251,6 +251,12 @@ INSTANTIATE_TEST_SUITE_P(Scenes, TreeSolves,
                                           testing::Values(Case{"cubicles:robots=1", 8000, 0.002})),
                          case_name);
 
+// One planar robot among ten random polygons (SE(2)): every scheme.
+INSTANTIATE_TEST_SUITE_P(Polygons, TreeSolves,
+                         testing::Combine(kPlanners, kConnections,
+                                          testing::Values(Case{"random_polygons:robots=1,polygons=10", 3000, 0.002})),
+                         case_name);
+
 // ---- the order and number of primitive calls ---------------------------
 
 std::map<std::vector<double>, Id> ids_of(const std::vector<std::vector<double>>& states) {
@@ -533,7 +539,7 @@ TEST(Tree, CostOnlyFallsWithIterations) {
 // K-NN's k is k_n. Ranges on both sides of r_n take both branches.
 TEST(Tree, RadiusIsTheVolumeModulesRnClampedToTheRange) {
   int clamped = 0, unclamped = 0, projected = 0;
-  for (const char* spec : {"hypercube:d=4,mu=0.25", "grid3d:cells=1"}) {
+  for (const char* spec : {"hypercube:d=4,mu=0.25", "grid3d:cells=1", "random_polygons:robots=2"}) {
     SCOPED_TRACE(spec);
     const Problem problem = make_scenario(spec);
     with_problem_space(problem, [&](const auto& space) {
@@ -573,9 +579,10 @@ TEST(Tree, RadiusIsTheVolumeModulesRnClampedToTheRange) {
   }
   EXPECT_GT(clamped, 0);
   EXPECT_GT(unclamped, 0);
-  // Neither space projects at this n (R^4 has one factor; on SE(3)^2 the
-  // projected radius would be below r_n), so the heuristic must equal rnn.
-  EXPECT_EQ(projected, 0);
+  // R^4 has one factor and on SE(3)^2 the projected radius would be below
+  // r_n, so there the heuristic equals rnn; two robots in the 100-unit
+  // polygon world (SE(2)^2) project onto R^2 x R^2 (2 planners x 3 ranges).
+  EXPECT_EQ(projected, 6);
 }
 
 TEST(Tree, InvalidStartOrGoalIsNotSolved) {
