@@ -175,7 +175,8 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     NnBackendOptions nn_options;
     PlannerOptions grid_rule = options;
     if (grid_rule.connection == Connection::kKNearest) grid_rule.connection = Connection::kRadius;
-    nn_options.random_grid.radius = ConnectionSchedule(space, grid_rule, options.samples + 2).at(options.samples + 2).query_radius;
+    const std::size_t n_max = options.samples + 2;
+    nn_options.random_grid.radius = ConnectionSchedule(space, grid_rule, n_max).at(n_max).query_radius;
     StateStore store(space.state_size());
     const std::unique_ptr<NearestNeighbors> raw = make_index(args.nn, space, store, nn_options);
     Profiler profiler(true);
