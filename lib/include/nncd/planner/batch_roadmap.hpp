@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -96,6 +97,33 @@ inline void index_batch_vertices(NearestNeighbors& nn, const BatchVertices& vert
   std::vector<Id> ids(vertices.count);
   for (std::size_t v = 0; v < ids.size(); ++v) ids[v] = vertices.base + static_cast<Id>(v);
   nn.build(ids);
+}
+
+/// What sPRM*, Lazy-sPRM* and FMT* start from: the checked vertices, the
+/// rule at their n (with the schedule its projection lives in), indexed.
+struct BatchRoadmap {
+  BatchVertices vertices;
+  ConnectionSchedule schedule;
+  ConnectionRule rule;
+};
+
+/// Samples and checks the vertices, decides the rule at their n and gives
+/// them to `nn`; fills result.vertices, radius and k. Nothing when start or
+/// goal is invalid (result untouched: not solved).
+template <Space S, class Cd>
+std::optional<BatchRoadmap> start_batch_roadmap(const S& space, const std::vector<double>& start,
+                                                const std::vector<double>& goal, NearestNeighbors& nn,
+                                                StateStore& store, Cd& cd, const PlannerOptions& options,
+                                                const Deadline& deadline, PlannerResult& result) {
+  const BatchVertices vertices = sample_batch_vertices(space, start, goal, store, cd, options, deadline);
+  if (!vertices.endpoints_valid) return std::nullopt;
+  BatchRoadmap roadmap{vertices, ConnectionSchedule(space, options, vertices.count), {}};
+  roadmap.rule = batch_rule(roadmap.schedule, vertices.count);
+  result.vertices = vertices.count;
+  result.radius = roadmap.rule.radius;
+  result.k = roadmap.rule.k;
+  index_batch_vertices(nn, vertices);
+  return roadmap;
 }
 
 /// Calls edge(u, v, cost), u < v, once for every candidate edge.

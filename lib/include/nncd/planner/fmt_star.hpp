@@ -56,15 +56,11 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
                        GraphTimer&& /*time_graph: not called, see above*/) {
   const Deadline deadline(options.time_limit_s);
   PlannerResult result;
-  const BatchVertices vertices = sample_batch_vertices(space, start, goal, store, cd, options, deadline);
-  if (!vertices.endpoints_valid) return result;
-  result.vertices = vertices.count;
-  const ConnectionSchedule schedule(space, options, vertices.count);
-  const ConnectionRule rule = batch_rule(schedule, vertices.count);
-  result.radius = rule.radius;
-  result.k = rule.k;
-
-  index_batch_vertices(nn, vertices);
+  const std::optional<BatchRoadmap> roadmap =
+      start_batch_roadmap(space, start, goal, nn, store, cd, options, deadline, result);
+  if (!roadmap) return result;
+  const BatchVertices& vertices = roadmap->vertices;
+  const ConnectionRule& rule = roadmap->rule;
   FmtNeighborhoods near(nn, vertices, rule);
   const auto connect = [&](VertexId y, VertexId x) {
     return lp.valid_motion(store[vertices.base + y], store[vertices.base + x], MotionLabel::kPlain);

@@ -41,15 +41,11 @@ PlannerResult lazy_sprm_star(const S& space, const std::vector<double>& start, c
                              GraphTimer&& time_graph) {
   const Deadline deadline(options.time_limit_s);
   PlannerResult result;
-  const BatchVertices vertices = sample_batch_vertices(space, start, goal, store, cd, options, deadline);
-  if (!vertices.endpoints_valid) return result;
-  result.vertices = vertices.count;
-  const ConnectionSchedule schedule(space, options, vertices.count);
-  const ConnectionRule rule = batch_rule(schedule, vertices.count);
-  result.radius = rule.radius;
-  result.k = rule.k;
-
-  index_batch_vertices(nn, vertices);
+  const std::optional<BatchRoadmap> roadmap =
+      start_batch_roadmap(space, start, goal, nn, store, cd, options, deadline, result);
+  if (!roadmap) return result;
+  const BatchVertices& vertices = roadmap->vertices;
+  const ConnectionRule& rule = roadmap->rule;
   Roadmap graph(vertices.count);
   for_each_candidate_edge(nn, store, vertices, rule, deadline,
                           [&](VertexId u, VertexId v, double cost) { graph.add_edge(u, v, cost); });
