@@ -19,4 +19,10 @@ function(nncd_target_defaults target)
                                              -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(NNCD_FUZZ)
+    # Coverage (and the sanitizers) in the libraries too: the parsers that
+    # libFuzzer drives live there, and without their edges it fuzzes blind.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  endif()
 endfunction()
+

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <list>
 #include <limits>
+#include <mutex>
 #include <numbers>
+#include <utility>
 
 namespace nncd {
 
@@ -222,6 +225,42 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
   // transforms is relative to the size of the scene; this absorbs it.
   // The nudge of the parity lines is the other (see inside_closed_parts).
   slack_ = 1e-9 * (region.diagonal().norm() + region.min().norm() + region.max().norm()) + 4e-6 * spacing_;
+}
+
+namespace {
+
+struct FieldKey {
+  TriangleMesh world;
+  Eigen::AlignedBox3d region;
+  int cells;
+  double cap;
+
+  bool operator==(const FieldKey& o) const {
+    return cells == o.cells && cap == o.cap && region.min() == o.region.min() && region.max() == o.region.max() &&
+           world.vertices == o.world.vertices && world.triangles == o.world.triangles;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const ClearanceField> shared_clearance_field(const TriangleMesh& world,
+                                                             const Eigen::AlignedBox3d& region, int cells, double cap) {
+  // A few entries: a process works on one or two worlds at a time (a test
+  // binary walks through scenarios one after the other).
+  constexpr std::size_t kKept = 4;
+  static std::mutex mutex;
+  static std::list<std::pair<FieldKey, std::shared_ptr<const ClearanceField>>> recent;  // most recent first
+  FieldKey key{world, region, cells, cap};
+  std::lock_guard<std::mutex> lock(mutex);
+  for (auto it = recent.begin(); it != recent.end(); ++it)
+    if (it->first == key) {
+      recent.splice(recent.begin(), recent, it);
+      return recent.front().second;
+    }
+  auto field = std::make_shared<const ClearanceField>(world, region, cells, cap);
+  recent.emplace_front(std::move(key), field);
+  if (recent.size() > kKept) recent.pop_back();
+  return field;
 }
 
 }  // namespace nncd

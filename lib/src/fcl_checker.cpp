@@ -201,7 +201,7 @@ class FclImpl final : public FclChecker::Impl {
       region.max().array() += spacing;
       const double cap = std::min(reach + margin_, 6.0 * spacing) + 2.0 * spacing;
       const int cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
-      field_ = ClearanceField(scene.obstacles.mesh, region, cells, cap);
+      field_ = shared_clearance_field(scene.obstacles.mesh, region, cells, cap);
       use_field_ = true;
       for (const Geometry& robot : scene.robots) parts_.push_back(surface_parts(robot.mesh));
     }
@@ -263,13 +263,13 @@ class FclImpl final : public FclChecker::Impl {
     const Eigen::Isometry3d& pose = poses_[r];
     // One lookup clears a robot far from everything.
     const SphereNode& root = trees_[r].root();
-    if (field_.lower_bound(pose * root.centre) > root.radius + margin_) return Verdict::kFree;
+    if (field_->lower_bound(pose * root.centre) > root.radius + margin_) return Verdict::kFree;
     // Then the vertices: a handful of lookups proves most contacts.
     std::array<std::pair<bool, bool>, 64> sides{};  // (inside, outside) per part, for the first 64 parts
     for (std::size_t p = 0; p < parts_[r].size(); ++p) {
       bool inside = false, outside = false;
       for (const Vec3& v : parts_[r][p].vertices) {
-        const ClearanceField::Side side = field_.side(pose * v);
+        const ClearanceField::Side side = field_->side(pose * v);
         inside = inside || side == ClearanceField::Side::kInside;
         outside = outside || side == ClearanceField::Side::kOutside;
         if (inside && outside) return Verdict::kContact;
@@ -287,9 +287,9 @@ class FclImpl final : public FclChecker::Impl {
       while (top > 0) {
         const SphereNode& node = tree.node(stack[--top]);
         const Vec3 centre = pose * node.centre;
-        const double bound = field_.lower_bound(centre);
+        const double bound = field_->lower_bound(centre);
         if (bound > node.radius && node.touches_surface) {
-          const ClearanceField::Side side = field_.side(centre);
+          const ClearanceField::Side side = field_->side(centre);
           inside = inside || side == ClearanceField::Side::kInside;
           outside = outside || side == ClearanceField::Side::kOutside;
           if (inside && outside) return Verdict::kContact;
@@ -396,7 +396,7 @@ class FclImpl final : public FclChecker::Impl {
   std::vector<Vec3> robot_centres_, robot_halves_;  // each robot's box in its frame
   std::vector<SphereTree> trees_;
   std::vector<std::vector<SurfacePart>> parts_;  // per robot, per surface component
-  ClearanceField field_;
+  std::shared_ptr<const ClearanceField> field_;  // shared by every checker of this world
   bool use_field_ = false;
   double margin_;
   std::vector<Eigen::Isometry3d> poses_;

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -94,6 +95,15 @@ class ClearanceField {
   bool empty_world_ = false;
   bool has_solids_ = false;
 };
+
+/// The field ClearanceField(world, region, cells, cap) would build, built
+/// once per process and shared: every checker of one world (FCL's bounding
+/// volumes, margins, the robot counts of a scenario, a test's many checkers)
+/// asks for the same field, and building one costs more than thousands of
+/// CD calls. Keyed by the mesh's contents (not its address) and the
+/// parameters; the most recent few fields are kept. Thread-safe.
+std::shared_ptr<const ClearanceField> shared_clearance_field(const TriangleMesh& world,
+                                                             const Eigen::AlignedBox3d& region, int cells, double cap);
 
 /// Euclidean distance from `p` to the triangle (a, b, c) (closed, any shape,
 /// degenerate ones included).
