@@ -8,7 +8,8 @@
 //           [--checker fcl|box|ccd_gjk|ccd_mpr] [--bv BV] [--margin M]
 //   nncd scene (--problem FILE.cfg | --scenario SPEC) [--out FILE.obj] | --list
 //   nncd plan --planner sprm_star|lazy_sprm_star (--problem F | --scenario S) [--n N]
-//           [--connect rnn|knn|rnn-heuristic] [--eta E] [--res R | --step S] [--nn B] [--seed K]
+//           [--connect rnn|knn|rnn-heuristic] [--eta E] [--res R | --step S] [--nn B] [--seed K] [--inflate]
+//   nncd merge --out FILE [--ompl-log DIR] [--allow-partial] SHARD...
 //
 // Exit codes: 0 success, 2 bad arguments or input (one line on `err` that
 // names the argument and what was expected), 1 an internal failure.
@@ -33,5 +34,6 @@ void add_nn_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_collide_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_scene_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code);
+void add_merge_command(CLI::App& parent, std::ostream& out, int& exit_code);
 
 }  // namespace nncd::cli

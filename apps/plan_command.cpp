@@ -18,6 +18,7 @@
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
 #include "nncd/profile/timed_motion.hpp"
+#include "nncd/scenario/problem_inflation.hpp"
 #include "nncd/scenario/problem_space.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/radius.hpp"
@@ -100,8 +101,8 @@ struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl";
   long long n = 1000, iterations = -1;
-  bool n_given = false;
-  double eta = 1.0, res = -1.0, step = -1.0, time_limit = 0.0;
+  bool n_given = false, inflate = false;
+  double eta = 1.0, res = -1.0, step = -1.0, time_limit = 0.0, range = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -161,12 +162,15 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   if (tree) options.iterations = static_cast<std::size_t>(n);
   options.connection = parse_connection(args.connect);
   options.eta = args.eta;
+  options.range = args.range;
   options.seed = args.seed;
   options.time_limit_s = args.time_limit;
   options.spacing = args.step >= 0.0 ? MotionSpacing::step(args.step)
                                      : MotionSpacing::resolution(args.res >= 0.0 ? args.res : 0.01);
   if (!(options.spacing.value > 0.0)) throw InputError("--res/--step: expected a positive spacing");
-  const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker));
+  CheckerOptions checker_options;
+  if (args.inflate) checker_options.margin = problem_inflation_margin(problem, options.spacing);
+  const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker), checker_options);
 
   return with_problem_space(problem, [&](const auto& space) {
     // random_grid is built for one radius, up front: the query radius at
@@ -209,6 +213,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["nn_backend"] = args.nn;
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;
+    json["margin"] = checker_options.margin;
     json.update(profile_json(profiler.profile(), result));
     out << json.dump() << '\n';
     return 0;
@@ -231,9 +236,14 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--res", args->res, "LP resolution, a fraction of the space's extent (default 0.01)");
   cmd->add_option("--step", args->step, "LP step, an absolute C-space distance");
+  cmd->add_option("--range", args->range,
+                  "rrt_star / lbt_rrt: the longest extension, a C-space distance (default: 0.2 x extent, as OMPL)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--nn", args->nn, "NN backend: kd_tree (default), gnat, cgal_kd, linear, random_grid");
   cmd->add_option("--checker", args->checker, "fcl (default), box, ccd_gjk or ccd_mpr");
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
+  cmd->add_flag("--inflate", args->inflate,
+                "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");
   cmd->add_option("--time-limit", args->time_limit, "seconds for sampling and connecting (default: none)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args, &out, &exit_code] { exit_code = run_plan(*args, out); });

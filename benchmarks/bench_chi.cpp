@@ -7,7 +7,10 @@
 // Pairs (variant / peer, for tools/bench_ratios.py --peer P --variants V):
 // sprm_star / ompl_PRMstar, lazy_sprm_star / ompl_LazyPRMstar, rrt_star /
 // ompl_RRTstar, lbt_rrt / ompl_LBTRRT, fmt_star / ompl_FMT; mplb has no
-// OMPL peer. n is the number of samples (batch planners) or iterations
+// OMPL peer. And OMPL against OMPL on nncd's backend: ompl_PRMstar_nncd /
+// ompl_PRMstar and ompl_RRTstar_nncd / ompl_RRTstar, the same planner, budget
+// and problem with its default GNAT swapped for nncd's kd_tree by
+// nncd::use_nncd_nearest_neighbors (issue 7; docs/PERFORMANCE.md). n is the number of samples (batch planners) or iterations
 // (RRT*, LBT-RRT); sizes 1000 (in ci/test's bench-smoke) and 10000 (the
 // measured size, left out of the smoke by its /n:<d>0000 rule). Scenarios:
 // the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2) and grid3d
@@ -49,7 +52,8 @@
 //  * CD on mesh scenes: nncd's FCL checker against FCL called the way
 //    OMPL.app calls it (peers/omplapp_fcl.hpp); the hypercube uses nncd's
 //    analytic checker on both sides (the same data, the same code);
-//  * NN: nncd's kd_tree against OMPL's default, GNAT (what SelfConfig picks);
+//  * NN: nncd's kd_tree against OMPL's default, GNAT (what SelfConfig picks;
+//    the *_nncd peers run OMPL's planner on nncd's kd_tree);
 //  * connection: nncd's R-NN with Eq. 1's radius; OMPL's PRM*, LazyPRM*,
 //    RRT*, LBT-RRT and FMT* use their default k-nearest rules;
 //  * graph search is timed (graph_s) on the nncd side only: OMPL's planners

@@ -2,6 +2,7 @@
 # imported target, with its headers as SYSTEM so -Werror applies to nncd only.
 function(nncd_find_ompl)
   if(TARGET nncd_ompl_imported)
+    set(NNCD_HAVE_OMPL ON PARENT_SCOPE)
     return()
   endif()
   find_package(ompl QUIET)

@@ -50,7 +50,7 @@ nncd_target_defaults(nncd_local)
 
 # nncd::io: reading states, meshes and problems; writing results.
 find_package(assimp REQUIRED)
-add_library(nncd_io STATIC src/state_csv.cpp src/mesh_io.cpp src/omplapp_cfg.cpp)
+add_library(nncd_io STATIC src/state_csv.cpp src/mesh_io.cpp src/omplapp_cfg.cpp src/ompl_benchmark_log.cpp)
 target_link_libraries(nncd_io PUBLIC nncd_space nncd_nn nncd_collision PRIVATE assimp::assimp)
 nncd_target_defaults(nncd_io)
 
@@ -71,8 +71,22 @@ add_library(nncd_profile STATIC src/profiler.cpp)
 target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision)
 nncd_target_defaults(nncd_profile)
 
+# nncd::ompl: nncd's NN backends and profiler inside OMPL's planners
+# (header-only; only when OMPL is found, as it is in CI).
+nncd_find_ompl()
+set(NNCD_OPTIONAL_LIBRARIES)
+if(NNCD_HAVE_OMPL)
+  add_library(nncd_ompl INTERFACE)
+  target_link_libraries(nncd_ompl INTERFACE nncd_nn_factory nncd_profile nncd_ompl_imported)
+  nncd_target_defaults(nncd_ompl)
+  list(APPEND NNCD_OPTIONAL_LIBRARIES nncd_ompl)
+  # The installed nncdConfig.cmake wraps OMPL the same way (see it).
+  install(FILES ${PROJECT_SOURCE_DIR}/cmake/nncd_ompl.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nncd)
+endif()
+set(NNCD_HAVE_OMPL ${NNCD_HAVE_OMPL} PARENT_SCOPE)  # for nncdConfig.cmake.in
+
 set(NNCD_LIBRARIES nncd_core nncd_space nncd_volume nncd_nn nncd_nn_cgal nncd_nn_factory
-    nncd_collision nncd_local nncd_io nncd_scenario nncd_planner nncd_profile)
+    nncd_collision nncd_local nncd_io nncd_scenario nncd_planner nncd_profile ${NNCD_OPTIONAL_LIBRARIES})
 foreach(lib ${NNCD_LIBRARIES})
   string(REPLACE "nncd_" "" area ${lib})
   add_library(nncd::${area} ALIAS ${lib})

@@ -54,7 +54,7 @@ target_link_libraries(test_local PRIVATE nncd::local)
 nncd_test(test_collision test_collision.cpp alloc_counter.cpp)
 target_link_libraries(test_collision PRIVATE nncd::collision)
 
-nncd_test(test_io test_io.cpp test_omplapp.cpp)
+nncd_test(test_io test_io.cpp test_omplapp.cpp test_ompl_benchmark_log.cpp)
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)  # the OMPL.app-style FCL peer
 target_link_libraries(test_io PRIVATE nncd::io nncd::scenario fcl)
 target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
@@ -73,3 +73,18 @@ target_link_libraries(test_planner_fmt PRIVATE nncd::planner nncd::scenario nncd
 
 nncd_test(test_profile test_profile.cpp)
 target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)
+
+if(TARGET nncd::ompl)
+  nncd_test(test_ompl test_ompl.cpp)
+  target_link_libraries(test_ompl PRIVATE nncd::ompl)
+endif()
+
+# The study's Python tools (tools/study.py, tools/report.py) with the nncd
+# binary: in the release build only (the tools are not what the sanitizers
+# check, and the CLI under them is tested by test_cli).
+if(NOT NNCD_SANITIZE)
+  # tools/report.py: the whole report from a tiny study run (tests/data/study_tiny.jsonl).
+  add_test(NAME report COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_report.py --nncd $<TARGET_FILE:nncd>)
+  # tools/study.py + nncd merge + report: shards merge to the unsharded run.
+  add_test(NAME study COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_study.py --nncd $<TARGET_FILE:nncd>)
+endif()

@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "cli.hpp"
 #include "nncd/core/format.hpp"
@@ -14,6 +18,7 @@
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/ball_volume.hpp"
 #include "nncd/volume/radius.hpp"
+#include "planner_fixtures.hpp"
 
 namespace nncd {
 namespace {
@@ -391,6 +396,221 @@ TEST(CliPlan, BadArgumentsExitTwo) {
     EXPECT_EQ(r.code, 2) << needle << " -> " << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << needle << " -> " << r.err;
   }
+}
+
+}  // namespace
+}  // namespace nncd
+
+namespace nncd {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Study shard files in a fresh directory: a header and job lines as
+// tools/study.py writes them.
+class CliMerge : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("nncd_test_merge_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static std::string header(int index, int count, const std::string& manifest = "ab12") {
+    nlohmann::ordered_json h;
+    h["nncd_study"] = 1;
+    h["mode"] = "quick";
+    h["manifest"] = manifest;
+    h["jobs_total"] = 4;
+    h["shard"] = {{"index", index}, {"count", count}};
+    h["machine"] = {{"hostname", "box" + std::to_string(index)}};
+    h["started"] = "2026-12-13T10:0" + std::to_string(index) + ":00";
+    return h.dump();
+  }
+  // Job k: a solved or unsolved run, job 3 an error.
+  static std::string job(int k, double wall = 0.5) {
+    nlohmann::ordered_json j;
+    j["job"] = {{"index", k},
+                {"id", "fig4/N=" + std::to_string(10 * (k + 1)) + "/seed=" + std::to_string(k)},
+                {"experiment", "fig4"},
+                {"point", {{"N", 10 * (k + 1)}, {"scenario", "cubicles"}}},
+                {"seed", k},
+                {"argv", {"plan", "--planner", "sprm_star"}},
+                {"log", {{"experiment", "fig4 cubicles"}, {"planner", k % 2 ? "geometric_sPRMstar" : "nncd_lazy"}}}};
+    j["wall_s"] = wall;
+    if (k == 3) {
+      j["error"] = "nncd plan: exit 1";
+    } else {
+      j["result"] = {{"planner", "sprm_star"}, {"solved", k != 2}, {"cost", k != 2 ? nlohmann::json(1.5 + k) : nullptr},
+                     {"path", {{0.0, 0.0}, {1.0, 1.0}}}, {"vertices", 12}, {"edges", 30}, {"chi", 0.25},
+                     {"time_s", {{"nn", 0.01}, {"cd", 0.04}, {"total", 0.1}}}, {"counts", {{"nn", 5}, {"cd", 50}}}};
+    }
+    return j.dump();
+  }
+  std::string write(const std::string& name, const std::vector<std::string>& lines) const {
+    std::string text;
+    for (const std::string& line : lines) text += line + "\n";
+    const fs::path path = dir_ / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path.string();
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  static std::string read(const std::string& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  }
+  // The job lines of a merged file (all but the header).
+  static std::vector<std::string> jobs_of(const std::string& file) {
+    std::istringstream in(read(file));
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    if (!lines.empty()) lines.erase(lines.begin());
+    return lines;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(CliMerge, ShardsInAnyOrderGiveTheUnshardedJobsAndReMergeToThemselves) {
+  const std::string whole = write("whole.jsonl", {header(0, 1), job(2), job(0), job(3), job(1), ""});
+  const std::string a = write("a.jsonl", {header(0, 2), job(2), job(0)});
+  const std::string b = write("b.jsonl", {header(1, 2), job(3), job(1), "", ""});
+  const CliResult ab = run({"merge", "--out", path("ab.jsonl"), a, b});
+  ASSERT_EQ(ab.code, 0) << ab.err;
+  const CliResult ba = run({"merge", b, a, "--out", path("ba.jsonl")});
+  ASSERT_EQ(ba.code, 0) << ba.err;
+  EXPECT_EQ(read(path("ab.jsonl")), read(path("ba.jsonl")));
+  const auto summary = nlohmann::json::parse(ab.out);
+  EXPECT_EQ(summary["jobs"], 4);
+  EXPECT_EQ(summary["jobs_missing"], 0);
+  EXPECT_EQ(summary["shards"], 2);
+
+  ASSERT_EQ(run({"merge", "--out", path("w.jsonl"), whole}).code, 0);
+  const std::vector<std::string> expected = {job(0), job(1), job(2), job(3)};
+  EXPECT_EQ(jobs_of(path("w.jsonl")), expected);
+  EXPECT_EQ(jobs_of(path("ab.jsonl")), expected);
+
+  const auto merged = nlohmann::json::parse(read(path("ab.jsonl")).substr(0, read(path("ab.jsonl")).find('\n')));
+  EXPECT_EQ(merged["shard"], nlohmann::json::parse(R"({"index": 0, "count": 1})"));
+  ASSERT_EQ(merged["merged_from"].size(), 2u);
+  EXPECT_EQ(merged["merged_from"][1], nlohmann::json::parse(header(1, 2)));
+  // A merged file is a shard file: merging it alone gives it back.
+  ASSERT_EQ(run({"merge", "--out", path("again.jsonl"), path("ab.jsonl")}).code, 0);
+  EXPECT_EQ(read(path("again.jsonl")), read(path("ab.jsonl")));
+}
+
+TEST_F(CliMerge, RepeatedJobsMustBeIdentical) {
+  const std::string a = write("a.jsonl", {header(0, 2), job(0), job(1), job(0)});
+  const std::string b = write("b.jsonl", {header(1, 2), job(2), job(3), job(1)});
+  const CliResult same = run({"merge", "--out", path("m.jsonl"), a, b});
+  ASSERT_EQ(same.code, 0) << same.err;
+  EXPECT_EQ(jobs_of(path("m.jsonl")), (std::vector<std::string>{job(0), job(1), job(2), job(3)}));
+
+  const std::string c = write("c.jsonl", {header(1, 2), job(2), job(3), job(1, 0.75)});
+  const CliResult conflict = run({"merge", "--out", path("m.jsonl"), a, c});
+  EXPECT_EQ(conflict.code, 2);
+  EXPECT_NE(conflict.err.find(c + ":4"), std::string::npos) << conflict.err;
+  EXPECT_NE(conflict.err.find(a + ":3"), std::string::npos) << conflict.err;
+}
+
+TEST_F(CliMerge, BadInputNamesTheFileAndLine) {
+  const std::string a = write("a.jsonl", {header(0, 2), job(0), job(2)});
+  const std::string other = write("other.jsonl", {header(1, 2, "cd34"), job(1), job(3)});
+  const std::string twice = write("twice.jsonl", {header(0, 2), job(1), job(3)});
+  const std::string malformed = write("bad.jsonl", {header(1, 2), job(1), "{\"job\": {\"index\": 3,", job(3)});
+  const std::string range = write("range.jsonl", {header(1, 2), job(1), job(7)});
+  std::string no_id = job(1);
+  no_id.replace(no_id.find("\"id\""), 4, "\"name\"");
+  const std::string missing_key = write("noid.jsonl", {header(1, 2), no_id});
+  const std::string wrong_type = write("type.jsonl", {header(1, 2), R"({"job": {"index": "1", "id": "x"}})"});
+  const std::string no_header = write("nohead.jsonl", {job(1)});
+  const std::string blank = write("blank.jsonl", {header(1, 2), job(1), "", job(3)});
+  const std::vector<std::pair<std::vector<std::string>, std::vector<std::string>>> cases = {
+      {{a, other}, {"manifest", a, other}},
+      {{a, twice}, {"shard index 0", a, twice}},
+      {{a, malformed}, {malformed + ":3", "malformed JSON"}},
+      {{a, range}, {range + ":3", "out of range"}},
+      {{a, missing_key}, {missing_key + ":2", "\"id\""}},
+      {{a, wrong_type}, {wrong_type + ":2", "\"index\"", "integer"}},
+      {{no_header}, {no_header + ":1", "header"}},
+      {{a, blank}, {blank + ":3", "blank line"}},
+      {{a, path("absent.jsonl")}, {"absent.jsonl", "cannot open"}},
+  };
+  for (const auto& [files, needles] : cases) {
+    std::vector<std::string> args = {"merge", "--out", path("m.jsonl")};
+    args.insert(args.end(), files.begin(), files.end());
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    for (const std::string& needle : needles) EXPECT_NE(r.err.find(needle), std::string::npos) << needle << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(path("m.jsonl")));
+}
+
+TEST_F(CliMerge, MissingJobsAreAnErrorUnlessPartialIsAllowed) {
+  const std::string a = write("a.jsonl", {header(0, 2), job(0), job(2)});
+  const CliResult r = run({"merge", "--out", path("m.jsonl"), a});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("2 of 4 jobs missing (indices 1, 3)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("shards not given: 1 of 2"), std::string::npos) << r.err;
+  const CliResult partial = run({"merge", "--allow-partial", "--out", path("m.jsonl"), a});
+  ASSERT_EQ(partial.code, 0) << partial.err;
+  EXPECT_EQ(jobs_of(path("m.jsonl")), (std::vector<std::string>{job(0), job(2)}));
+  EXPECT_EQ(nlohmann::json::parse(partial.out)["jobs_missing"], 2);
+  // Still partial when merged again.
+  EXPECT_EQ(run({"merge", "--out", path("m2.jsonl"), path("m.jsonl")}).code, 2);
+}
+
+TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
+  const std::string a = write("a.jsonl", {header(0, 1), job(0), job(1), job(2), job(3)});
+  const CliResult r = run({"merge", "--out", path("m.jsonl"), "--ompl-log", path("logs"), a});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string log = read(path("logs/fig4_cubicles.log"));
+  EXPECT_EQ(log.rfind("OMPL version 1.5.2\nExperiment fig4_cubicles\n0 experiment properties\nRunning on box0\n", 0), 0u)
+      << log;
+  EXPECT_NE(log.find("\n2 planners\nnncd_lazy\n"), std::string::npos) << log;
+  // The error job is a crashed, unsolved run with no time.
+  EXPECT_NE(log.find("status ENUM\ntime REAL\nvertices INTEGER\nwall time REAL\n2 runs\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("point scenario = cubicles\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("best cost REAL\ncd count INTEGER\ncd time REAL\nchi REAL\n"), std::string::npos) << log;
+  // solved 0, status Crash, time and vertices empty, wall time 0.5
+  EXPECT_NE(log.find("; 0; 7; ; ; 0.5; \n"), std::string::npos) << log;
+  EXPECT_EQ(log.substr(log.size() - 2), ".\n");
+
+  std::string no_log = job(1);
+  no_log.replace(no_log.find("\"log\""), 5, "\"logs\"");
+  const std::string b = write("b.jsonl", {header(0, 1), job(0), no_log});
+  const CliResult bad = run({"merge", "--allow-partial", "--out", path("m.jsonl"), "--ompl-log", path("logs"), b});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find(b + ":3"), std::string::npos) << bad.err;
+}
+
+// --inflate: the margin is L * segment / 2, so it doubles with --res, and the
+// path found with it is valid for the real robot checked finely.
+TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
+  const auto plan = [](const std::string& res, const std::string& n) {
+    const CliResult r = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", n,
+                             "--res", res, "--inflate"});
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto coarse = plan("0.004", "2"), fine = plan("0.002", "1000");
+  const double margin = fine["margin"].get<double>();
+  EXPECT_GT(margin, 0.0);
+  EXPECT_NEAR(coarse["margin"].get<double>(), 2 * margin, 1e-12);
+  const CliResult plain = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", "2"});
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["margin"], 0.0);
+
+  ASSERT_TRUE(fine["solved"].get<bool>());
+  PlannerResult result;
+  result.solved = true;
+  result.cost = fine["cost"].get<double>();
+  result.path = fine["path"].get<std::vector<std::vector<double>>>();
+  PlannerOptions options;
+  options.spacing = MotionSpacing::resolution(0.002);
+  testing_planners::expect_valid_path(make_scenario("cubicles:robots=1"), options, result);
 }
 
 }  // namespace

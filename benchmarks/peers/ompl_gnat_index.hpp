@@ -7,12 +7,12 @@
 // wrapper converts each query to an OMPL state (a few stores, outside the
 // search) and reports distances with nncd's distance for the results only.
 
-#include <iostream>  // the OMPL header below uses std::cout without including it
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
+#include <iostream>  // the OMPL header below uses std::cout without including it
 
 #include "nncd/nn/index.hpp"
+#include "nncd/ompl/space.hpp"
 #include "nncd/space/spec.hpp"
-#include "peers/ompl_space.hpp"
 
 namespace nncd::peers {
 

@@ -1,7 +1,8 @@
 #pragma once
 // OMPL 1.5's planners as the Chi family's peers: one entry per planner says
-// how to build it with the timed NN (ompl_timed.hpp) and when its run ends,
-// and run_ompl_peer() runs one, profiled the way an nncd planner run is.
+// how to build it and when its run ends, and run_ompl_peer() runs one,
+// profiled the way an nncd planner run is (nncd::OmplProfiler with the
+// TimedChecker-backed TimedValidityChecker of ompl_timed.hpp).
 //
 // Budgets (what "n" means on each side; see bench_chi.cpp for why):
 //   PRMstar      grows until its roadmap has budget.vertices milestones
@@ -24,12 +25,14 @@
 // every few milestones joining the solution's component, and that search,
 // not NN or CD, dominates its time at n = 10000 (other_s).
 //
-// NN: each gets the timed form of the structure SelfConfig picks for it on
-// a metric space, GNATNoThreadSafety with OMPL's defaults (PRM clears its
-// multithreaded flag while asking, so it gets that one too). Every planner
-// but FMT has setNearestNeighbors<>() in 1.5.2 (PRM and LazyPRM then need
-// their distance function set, RoadmapPeer); FMT has none, but its setup()
-// keeps an nn_ already set, so a subclass sets the timed one first.
+// NN: each planner builds the structure it builds for its users (SelfConfig
+// on a metric space: GNATNoThreadSafety with OMPL's defaults, PRM clearing
+// its multithreaded flag while asking), or, in the *_nncd variants, nncd's
+// kd_tree through nncd::use_nncd_nearest_neighbors (nncd/ompl/), the one
+// line an OMPL user writes. nncd::OmplProfiler then times whichever it is
+// (TimedOmplNn) and the motion validator; CD is TimedValidityChecker
+// (ompl_timed.hpp). FMT has no setNearestNeighbors in 1.5.2, but its
+// setup() keeps an nn_ already set, so a subclass sets the timed one first.
 
 #include <functional>
 #include <memory>
@@ -47,6 +50,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
 #include "nncd/collision/checker.hpp"
+#include "nncd/ompl/nearest_neighbors.hpp"
+#include "nncd/ompl/profile.hpp"
 #include "nncd/profile/profile.hpp"
 #include "peers/ompl_timed.hpp"
 
@@ -58,31 +63,13 @@ struct OmplBudget {
   std::size_t vertices = 0;  // the matched roadmap size, start and goal included
 };
 
-/// A planner ready to solve, and the condition that ends its run.
-struct OmplPlannerRun {
-  ompl::base::PlannerPtr planner;
-  std::function<bool()> done;
-};
-
 struct OmplPeer {
-  std::string name;  // the benchmark's variant is "ompl_" + name
-  std::function<OmplPlannerRun(const ompl::base::SpaceInformationPtr&, const OmplBudget&, const OmplRunScope&)>
-      make;
-};
-
-/// PRM (so PRMstar) and LazyPRM (so LazyPRMstar) in 1.5.2 give an NN
-/// structure set by setNearestNeighbors<>() no distance function: their
-/// setup() sets it only on the structure it creates itself (a first query
-/// then throws std::bad_function_call). This sets it as that code does.
-template <class P>
-class RoadmapPeer final : public P {
- public:
-  using P::P;
-  void setup() override {
-    P::setup();
-    this->nn_->setDistanceFunction(
-        [this](const typename P::Vertex a, const typename P::Vertex b) { return this->distanceFunction(a, b); });
-  }
+  std::string name;      // the benchmark's variant is "ompl_" + name
+  bool on_nncd = false;  // false: the planner's own NN; true: nncd's (NNCD_BACKEND, else kd_tree)
+  /// The planner on `pdef`, with its NN chosen.
+  std::function<ompl::base::PlannerPtr(const ompl::base::ProblemDefinitionPtr&, const OmplBudget&, bool on_nncd)> make;
+  /// The condition that ends its run.
+  std::function<std::function<bool()>(const ompl::base::Planner&, const OmplBudget&, const OmplProfiler&)> done;
 };
 
 /// LBTRRT with its iteration count readable (1.5.2 keeps it protected).
@@ -92,55 +79,69 @@ class LbtRrtPeer final : public ompl::geometric::LBTRRT {
   unsigned iterations() const { return iterations_; }
 };
 
-/// FMT with the timed NN: set before FMT::setup(), which keeps it.
+/// FMT with the timed NN: set before FMT::setup(), which keeps it (it
+/// finds the OmplProfiler's scope, which is current around setup()).
 class FmtPeer final : public ompl::geometric::FMT {
  public:
   using FMT::FMT;
   void setup() override {
-    if (!nn_) nn_ = std::make_shared<TimedGnat<Motion*>>();
+    if (!nn_) nn_ = std::make_shared<TimedOmplNn<Motion*>>();
     FMT::setup();
   }
 };
 
-/// A planner of type P with the timed GNAT installed.
+/// A planner of type P on pdef, on nncd's backend if asked.
 template <class P>
-std::shared_ptr<P> make_timed(const ompl::base::SpaceInformationPtr& si) {
-  auto planner = std::make_shared<P>(si);
-  planner->template setNearestNeighbors<TimedGnat>();
+ompl::base::PlannerPtr make_planner(const ompl::base::ProblemDefinitionPtr& pdef, const OmplBudget&, bool on_nncd) {
+  auto planner = std::make_shared<P>(pdef->getSpaceInformation());
+  planner->setProblemDefinition(pdef);
+  if (on_nncd) use_nncd_nearest_neighbors(*planner);
   return planner;
 }
 
-/// The peers, one entry each.
+/// The peers, one entry each; PRMstar and RRTstar also on nncd's kd_tree.
 inline const std::vector<OmplPeer>& ompl_peers() {
   namespace og = ompl::geometric;
-  static const std::vector<OmplPeer> peers = {
-      {"PRMstar",
-       [](const auto& si, const OmplBudget& b, const OmplRunScope& scope) {
-         return OmplPlannerRun{make_timed<RoadmapPeer<og::PRMstar>>(si), [&scope, n = b.vertices] { return scope.adds() >= n; }};
-       }},
-      {"LazyPRMstar",
-       [](const auto& si, const OmplBudget& b, const OmplRunScope& scope) {
-         return OmplPlannerRun{make_timed<RoadmapPeer<og::LazyPRMstar>>(si),
-                               [&scope, n = b.samples + 2] { return scope.adds() >= n; }};
-       }},
-      {"RRTstar",
-       [](const auto& si, const OmplBudget& b, const OmplRunScope&) {
-         auto planner = make_timed<og::RRTstar>(si);
-         return OmplPlannerRun{planner, [p = planner.get(), n = b.samples] { return p->numIterations() >= n; }};
-       }},
-      {"LBTRRT",
-       [](const auto& si, const OmplBudget& b, const OmplRunScope&) {
-         auto planner = make_timed<LbtRrtPeer>(si);
-         return OmplPlannerRun{planner, [p = planner.get(), n = b.samples] { return p->iterations() >= n; }};
-       }},
-      {"FMT",
-       [](const auto& si, const OmplBudget& b, const OmplRunScope&) {
-         auto planner = std::make_shared<FmtPeer>(si);
-         planner->setNumSamples(static_cast<unsigned>(b.vertices > 2 ? b.vertices - 2 : 1));
-         planner->setExtendedFMT(false);  // see the header comment
-         return OmplPlannerRun{planner, [] { return false; }};
-       }},
-  };
+  static const std::vector<OmplPeer> peers = [] {
+    const auto milestones = [](std::size_t OmplBudget::*field, std::size_t extra) {
+      return [field, extra](const ompl::base::Planner&, const OmplBudget& b, const OmplProfiler& profiler) {
+        return std::function<bool()>([&profiler, n = b.*field + extra] { return profiler.nn_adds() >= n; });
+      };
+    };
+    const OmplPeer prm{"PRMstar", false, make_planner<og::PRMstar>, milestones(&OmplBudget::vertices, 0)};
+    const OmplPeer rrt{"RRTstar", false, make_planner<og::RRTstar>,
+                       [](const ompl::base::Planner& p, const OmplBudget& b, const OmplProfiler&) {
+                         return std::function<bool()>(
+                             [&p, n = b.samples] { return static_cast<const og::RRTstar&>(p).numIterations() >= n; });
+                       }};
+    std::vector<OmplPeer> out = {
+        prm,
+        {"LazyPRMstar", false, make_planner<og::LazyPRMstar>, milestones(&OmplBudget::samples, 2)},
+        rrt,
+        {"LBTRRT", false, make_planner<LbtRrtPeer>,
+         [](const ompl::base::Planner& p, const OmplBudget& b, const OmplProfiler&) {
+           return std::function<bool()>(
+               [&p, n = b.samples] { return static_cast<const LbtRrtPeer&>(p).iterations() >= n; });
+         }},
+        {"FMT", false,
+         [](const ompl::base::ProblemDefinitionPtr& pdef, const OmplBudget& b, bool) -> ompl::base::PlannerPtr {
+           auto planner = std::make_shared<FmtPeer>(pdef->getSpaceInformation());
+           planner->setProblemDefinition(pdef);
+           planner->setNumSamples(static_cast<unsigned>(b.vertices > 2 ? b.vertices - 2 : 1));
+           planner->setExtendedFMT(false);  // see the header comment
+           return planner;
+         },
+         [](const ompl::base::Planner&, const OmplBudget&, const OmplProfiler&) {
+           return std::function<bool()>([] { return false; });
+         }},
+    };
+    for (OmplPeer nncd : {prm, rrt}) {  // the backend: NNCD_BACKEND, else kd_tree (as for a user)
+      nncd.name += "_nncd";
+      nncd.on_nncd = true;
+      out.push_back(std::move(nncd));
+    }
+    return out;
+  }();
   return peers;
 }
 
@@ -154,8 +155,8 @@ struct OmplProblem {
 struct RunOutcome {
   Profile profile;
   bool solved = false;
-  double cost = 0.0;          // path length; 0 when not solved
-  std::size_t vertices = 0;   // points in the planner's NN structure at the end
+  double cost = 0.0;         // path length; 0 when not solved
+  std::size_t vertices = 0;  // points in the planner's NN structure at the end
 };
 
 namespace detail {
@@ -185,15 +186,13 @@ inline void read_solution(const ompl::base::ProblemDefinition& pdef, RunOutcome&
 /// benchmark::State) runs only for the solve() call.
 template <class Timer>
 RunOutcome run_ompl_peer(const OmplPeer& peer, const OmplProblem& problem, Checker& checker,
-                          std::span<const double> probes, const OmplBudget& budget, Timer& timer) {
+                         std::span<const double> probes, const OmplBudget& budget, Timer& timer) {
   namespace ob = ompl::base;
   timer.PauseTiming();
   Profiler profiler(true);
-  OmplRunScope scope(profiler);
   TimedChecker cd(checker, profiler, probes);
   auto si = std::make_shared<ob::SpaceInformation>(problem.space);
   si->setStateValidityChecker(std::make_shared<TimedValidityChecker>(si, cd));
-  si->setMotionValidator(std::make_shared<OmplTimedMotionValidator>(si, cd, profiler));
   si->setStateValidityCheckingResolution(0.01);
   si->setup();
 
@@ -204,20 +203,21 @@ RunOutcome run_ompl_peer(const OmplPeer& peer, const OmplProblem& problem, Check
   objective->setCostThreshold(ob::Cost(0.0));
   pdef->setOptimizationObjective(objective);
 
-  OmplPlannerRun run = peer.make(si, budget, scope);
-  run.planner->setProblemDefinition(pdef);
-  if (!run.planner->isSetup()) run.planner->setup();
-  timer.ResumeTiming();
-  profiler.start();
-  run.planner->solve(ob::PlannerTerminationCondition(run.done));
-  timer.PauseTiming();
-  profiler.stop();
-
+  ob::PlannerPtr planner = peer.make(pdef, budget, peer.on_nncd);
   RunOutcome out;
-  out.profile = profiler.profile();
-  out.vertices = scope.size();
+  {
+    OmplProfiler instrumented(*planner, &profiler);
+    const ob::PlannerTerminationCondition ptc(peer.done(*planner, budget, instrumented));
+    timer.ResumeTiming();
+    profiler.start();
+    planner->solve(ptc);
+    timer.PauseTiming();
+    profiler.stop();
+    out.profile = profiler.profile();
+    out.vertices = instrumented.nn_size();
+  }
   detail::read_solution(*pdef, out);
-  run.planner.reset();  // frees the roadmap with the clock paused
+  planner.reset();  // frees the roadmap with the clock paused
   pdef.reset();
   si.reset();
   timer.ResumeTiming();

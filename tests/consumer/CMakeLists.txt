@@ -10,3 +10,10 @@ message(STATUS "nncd ${nncd_VERSION} found in ${nncd_DIR}")
 
 add_executable(nncd_consumer main.cpp)
 target_link_libraries(nncd_consumer PRIVATE nncd::volume)
+# A package built with OMPL has nncd::ompl: then the same program also runs
+# an OMPL planner on nncd's backend, profiled (one TU, so ci/test's one run
+# covers both).
+if(TARGET nncd::ompl)
+  target_link_libraries(nncd_consumer PRIVATE nncd::ompl)
+  target_compile_definitions(nncd_consumer PRIVATE NNCD_CONSUMER_OMPL)
+endif()

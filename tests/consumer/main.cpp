@@ -1,6 +1,8 @@
 // Uses the installed package: parses a spec, dispatches to the typed space,
-// evaluates a distance and the connection radius of Eq. 1 for SE(3). Exits
-// non-zero unless everything is finite and positive.
+// evaluates a distance and the connection radius of Eq. 1 for SE(3). With
+// nncd::ompl (NNCD_CONSUMER_OMPL), also solves a small OMPL problem with
+// RRTstar on nncd's backend, profiled. Exits non-zero unless everything is
+// finite and positive (and, with OMPL, solved and counted).
 
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,48 @@
 
 #include "nncd/space/dispatch.hpp"
 #include "nncd/volume/radius.hpp"
+
+#ifdef NNCD_CONSUMER_OMPL
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include "nncd/ompl/nearest_neighbors.hpp"
+#include "nncd/ompl/profile.hpp"
+
+// An SE(2) robot in the unit square with a disc in the middle.
+bool ompl_ok() {
+  namespace ob = ompl::base;
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  auto space = std::make_shared<ob::SE2StateSpace>();
+  ob::RealVectorBounds bounds(2);
+  bounds.setLow(0.0);
+  bounds.setHigh(1.0);
+  space->setBounds(bounds);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([](const ob::State* s) {
+    const auto* se2 = s->as<ob::SE2StateSpace::StateType>();
+    const double dx = se2->getX() - 0.5, dy = se2->getY() - 0.5;
+    return dx * dx + dy * dy > 0.04;
+  });
+  si->setup();
+  ob::ScopedState<ob::SE2StateSpace> start(si), goal(si);
+  start->setXY(0.1, 0.5);
+  goal->setXY(0.9, 0.5);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<ompl::geometric::RRTstar>(si);
+  planner->setProblemDefinition(pdef);
+
+  nncd::use_nncd_nearest_neighbors(*planner, "kd_tree");           // the one line
+  const nncd::OmplProfile p = nncd::profile_solve(*planner, 0.5);  // the one call
+  std::printf("nncd_consumer: %s\n", p.to_json().c_str());
+  return p.solved && p.profile.count(nncd::Primitive::kCd) > 0 && p.profile.count(nncd::Primitive::kNearest) > 0;
+}
+#else
+bool ompl_ok() { return true; }
+#endif
 
 int main() {
   const nncd::SpaceSpec spec = nncd::parse_space_spec("SE3");
@@ -21,11 +65,15 @@ int main() {
     return space.distance(a.data(), b.data());
   });
 
-  std::printf("nncd_consumer: SE3 dimension %d, r_n(1000) = %.6g, k_n = %.6g, a distance = %.6g\n",
-              r.dimension, r.r_n, nncd::k_n_real(r.dimension, 1000.0), d);
+  std::printf("nncd_consumer: SE3 dimension %d, r_n(1000) = %.6g, k_n = %.6g, a distance = %.6g\n", r.dimension, r.r_n,
+              nncd::k_n_real(r.dimension, 1000.0), d);
   const bool ok = r.dimension == 6 && std::isfinite(r.r_n) && r.r_n > 0.0 && std::isfinite(d) && d >= 0.0;
   if (!ok) {
     std::fprintf(stderr, "nncd_consumer: FAIL: expected dimension 6 and a finite positive r_n\n");
+    return 1;
+  }
+  if (!ompl_ok()) {
+    std::fprintf(stderr, "nncd_consumer: FAIL: OMPL's RRTstar on nncd's backend did not solve, or was not profiled\n");
     return 1;
   }
   std::printf("nncd_consumer: OK\n");

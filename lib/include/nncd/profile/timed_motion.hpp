@@ -23,6 +23,36 @@
 
 namespace nncd {
 
+/// One LP call timed as Primitive::kLp (time only: the caller counts it),
+/// with `cd`'s in_lp set around it and the nested-clock rule above. Cd has
+/// in_lp(), set_in_lp(bool) and timed_each_call(), as TimedChecker does;
+/// the OMPL motion validator of nncd/ompl/profile.hpp shares this rule.
+template <class Cd, class F>
+bool time_motion(Profiler& profiler, Cd& cd, F&& motion) {
+  Profile& prof = profiler.profile();
+  const bool was = cd.in_lp();
+  cd.set_in_lp(true);
+  struct Restore {
+    Cd& c;
+    bool was;
+    ~Restore() { c.set_in_lp(was); }
+  } restore{cd, was};
+  if (!profiler.enabled()) return motion();
+  const std::uint64_t cd0 = prof.count(Primitive::kCdInLp);
+  const double cd_s0 = prof.time(Primitive::kCdInLp);
+  const auto t0 = Profiler::Clock::now();
+  const bool ok = motion();
+  double s = profiler.net_seconds(t0, Profiler::Clock::now());
+  if (cd.timed_each_call()) {
+    const auto nested = static_cast<double>(prof.count(Primitive::kCdInLp) - cd0);
+    const double cd_part = prof.time(Primitive::kCdInLp) - cd_s0;
+    s -= 2.0 * nested * profiler.overhead_seconds();
+    if (s < cd_part) s = cd_part;
+  }
+  prof.time(Primitive::kLp) += s;
+  return ok;
+}
+
 template <Space S, class C = TimedChecker>
 class TimedMotionValidator {
  public:
@@ -39,27 +69,7 @@ class TimedMotionValidator {
     if (label == MotionLabel::kB) ++prof.lp_b;
     ++prof.count(Primitive::kLp);
     if constexpr (std::is_same_v<C, TimedChecker>) {
-      const bool was = checker_.in_lp();
-      checker_.set_in_lp(true);
-      struct Restore {
-        C& c;
-        bool was;
-        ~Restore() { c.set_in_lp(was); }
-      } restore{checker_, was};
-      if (!profiler_.enabled()) return lp_.valid_motion(a, b, label);
-      const std::uint64_t cd0 = prof.count(Primitive::kCdInLp);
-      const double cd_s0 = prof.time(Primitive::kCdInLp);
-      const auto t0 = Profiler::Clock::now();
-      const bool ok = lp_.valid_motion(a, b, label);
-      double s = profiler_.net_seconds(t0, Profiler::Clock::now());
-      if (checker_.timed_each_call()) {
-        const auto nested = static_cast<double>(prof.count(Primitive::kCdInLp) - cd0);
-        const double cd_part = prof.time(Primitive::kCdInLp) - cd_s0;
-        s -= 2.0 * nested * profiler_.overhead_seconds();
-        if (s < cd_part) s = cd_part;
-      }
-      prof.time(Primitive::kLp) += s;
-      return ok;
+      return time_motion(profiler_, checker_, [&] { return lp_.valid_motion(a, b, label); });
     } else {
       const std::uint64_t cd0 = lp_.stats().total_cd_calls();
       const bool ok = profiler_.time(Primitive::kLp, 0, [&] { return lp_.valid_motion(a, b, label); });

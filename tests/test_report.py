@@ -1,0 +1,105 @@
+#!/usr/bin/python3
+"""tools/report.py builds the whole report from a tiny study run.
+
+  tests/test_report.py [--nncd PATH]
+
+Checks that every figure exists as PNG and SVG, that the Markdown names every
+figure and table of the paper and prints no NaN, that the output is the same
+byte for byte when built twice, and that a malformed runs file is refused with
+its name and line. tests/data/study_tiny.jsonl is a few jobs per experiment cut
+from real quick runs (the Fig. 8 jobs are failures: the binary predated
+--inflate), so the report's handling of failed jobs is exercised too.
+"""
+
+import argparse
+import filecmp
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+REPORT = os.path.join(ROOT, "tools", "report.py")
+DATA = os.path.join(HERE, "data")
+NNCD = os.path.join(ROOT, "build", "bin", "nncd")
+
+FIGURES = ["fig1_mplb_breakdown", "fig3_mplb_chi", "fig4_rrt_star_chi_d", "fig5_rrt_star_breakdown_d",
+           "fig6a_sprm_star_rnn", "fig6b_sprm_star_knn", "fig7_lbt_rrt_chi_m", "fig8_rrt_star_chi_res",
+           "fig9b_lazy_sprm_star_cost", "beyond_nn_backends"]
+HEADINGS = ["Fig. 1", "Fig. 3", "Table 2", "Fig. 4", "Fig. 5", "Table 3", "Fig. 6a", "Fig. 6b", "Fig. 7",
+            "Table 4", "Fig. 8", "Table 5", "Fig. 9b", "NN backend", "Unit-ball volumes", "Machine, build"]
+
+
+def build(out, runs=os.path.join(DATA, "study_tiny.jsonl")):
+    return subprocess.run([sys.executable, REPORT, "--runs", runs, "--radii", os.path.join(DATA, "radii_tiny.json"),
+                           "--bench", os.path.join(DATA, "bench_tiny.json"), "--nncd", NNCD, "--out", out],
+                          capture_output=True, text=True)
+
+
+class ReportFromTinyRun(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "a")
+        cls.proc = build(cls.out)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def markdown(self):
+        with open(os.path.join(self.out, "report.md")) as f:
+            return f.read()
+
+    def test_builds(self):
+        self.assertEqual(self.proc.returncode, 0, self.proc.stderr)
+
+    def test_every_figure_as_png_and_svg(self):
+        for name in FIGURES:
+            for ext in ("png", "svg"):
+                path = os.path.join(self.out, "figures", f"{name}.{ext}")
+                self.assertTrue(os.path.getsize(path) > 1000, path)
+
+    def test_markdown_links_every_figure_and_names_every_heading(self):
+        text = self.markdown()
+        for name in FIGURES:
+            self.assertIn(f"(figures/{name}.png)", text)
+            self.assertIn(f"(figures/{name}.svg)", text)
+        for heading in HEADINGS:
+            self.assertIn(heading, text)
+        self.assertGreaterEqual(text.count("**Paper vs nncd"), 10)
+
+    def test_no_nan_or_inf(self):
+        text = self.markdown()
+        self.assertIsNone(re.search(r"\b(nan|NaN|inf)\b", text))
+
+    def test_failed_jobs_are_counted(self):
+        self.assertRegex(self.markdown(), r"\*\*\d+ failed job\(s\)\*\*")
+
+    def test_deterministic(self):
+        again = os.path.join(self.tmp.name, "b")
+        self.assertEqual(build(again).returncode, 0)
+        names = ["report.md"] + [f"figures/{n}.{e}" for n in FIGURES for e in ("png", "svg")]
+        _, mismatch, errors = filecmp.cmpfiles(self.out, again, names, shallow=False)
+        self.assertEqual((mismatch, errors), ([], []))
+
+    def test_malformed_runs_file_names_file_and_line(self):
+        bad = os.path.join(self.tmp.name, "bad.jsonl")
+        with open(os.path.join(DATA, "study_tiny.jsonl")) as f:
+            head = [next(f), next(f)]
+        with open(bad, "w") as f:
+            f.writelines(head + ["{not json\n"])
+        proc = build(os.path.join(self.tmp.name, "c"), runs=bad)
+        self.assertEqual(proc.returncode, 2)
+        self.assertIn(f"{bad}:3:", proc.stderr)
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--nncd", default=NNCD, help="the nncd binary (asked for each scene's m)")
+    args, rest = ap.parse_known_args()
+    NNCD = args.nncd
+    unittest.main(argv=[sys.argv[0]] + rest)

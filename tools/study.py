@@ -1,0 +1,434 @@
+#!/usr/bin/env python3
+"""The study: every experiment of the paper as a list of independent jobs.
+
+A job is one `nncd plan` run: (experiment, point, seed) -> argv. The list is
+a pure function of the mode (quick or full) and the seed count, so that any
+machine, shard or rerun enumerates the very same jobs in the same order and
+with the same index; its sha256 (the "manifest") ties shards together.
+
+  tools/study.py [--full | --tiny] [--seeds K] [--only EXP,...] [--jobs N] [--shard i/N]
+                 [--out DIR] [--nncd PATH] [--list]
+
+writes DIR/runs.jsonl (or DIR/runs.shard-<i>-of-<N>.jsonl), JSON Lines:
+  line 1  header: {"nncd_study": 1, "mode", "manifest", "jobs_total",
+          "shard": {"index", "count"}, "jobs_parallel", "machine", "build",
+          "started"}
+  then    one line per job, in completion order:
+          {"job": {"index", "id", "experiment", "point", "seed", "argv",
+                   "log": {"experiment", "planner"}},
+           "wall_s", and "result" (what `nncd plan` printed) or "error"}
+`nncd merge` joins shard files (sorted by index) and writes OMPL benchmark
+logs; tools/report.py turns a merged file into plots and results/report.md.
+
+Jobs run as separate processes, `--jobs N` at a time. With N > 1 they share
+the machine's cores, caches and memory bandwidth: primitives' times stay
+comparable within a run (every job sees the same contention), which is why
+the header records N. A progress bar with the time left goes to stderr.
+"""
+
+import argparse
+import concurrent.futures
+import datetime
+import hashlib
+import json
+import os
+import platform
+import subprocess
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+
+STUDY_FORMAT = 1
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+@dataclass
+class Job:
+    experiment: str
+    point: dict
+    seed: int
+    argv: list
+    log_experiment: str
+    log_planner: str
+    est_s: float  # rough cost, seconds: weights the progress bar's estimate
+    index: int = -1
+    id: str = ""
+
+    def record(self):
+        return {"index": self.index, "id": self.id, "experiment": self.experiment, "point": self.point,
+                "seed": self.seed, "argv": self.argv,
+                "log": {"experiment": self.log_experiment, "planner": self.log_planner}}
+
+
+@dataclass
+class Experiment:
+    """One experiment of the paper: the figures and tables its runs feed."""
+    name: str
+    figures: str  # e.g. "Fig. 4, Fig. 5, Table 3"
+    build: object  # (mode) -> [(point, argv without --seed, log experiment, log planner, est_s)]
+    seeds: dict = field(default_factory=lambda: {"quick": 3, "full": 50})
+
+
+def plan(planner, scenario, n, *extra):
+    return ["plan", "--planner", planner, "--scenario", scenario, "--n", str(n), *map(str, extra)]
+
+
+def point_key(point):
+    return ",".join(f"{k}={v}" for k, v in point.items())
+
+
+# --- the experiments ----------------------------------------------------------
+# Sizes: "full" is the paper's (Sec. 4: 50 runs, its n / N / d / m / RES);
+# "quick" keeps every curve's shape with fewer and smaller points so that the
+# whole study runs in about ten minutes on two cores. Where our scenario
+# differs from the paper's (grid3d's free space is small: few samples are
+# valid), the samples drawn are scaled so that the valid ones, the paper's n,
+# land near its values; the report plots against the measured vertices.
+
+def mplb_grid3d(mode):
+    # Fig. 1, Fig. 3, Table 2: MPLB on the 3D grid against n, the valid
+    # samples (the paper's 1,600 ... 12,800). On grid3d:cells=2 about 1
+    # sample in 11 is valid, so the samples drawn are ~11 n; MPLB solves
+    # from ~1,700 valid samples, and its LP counts are the paper's order.
+    ns = [5000, 10000, 20000, 40000] if mode == "quick" else [20000, 40000, 80000, 160000]
+    scenario = "grid3d:cells=2"
+    return [({"samples": n}, plan("mplb", scenario, n), f"mplb_grid3d {scenario} samples={n}", "nncd_mplb",
+             n / 2300) for n in ns]
+
+
+def rrt_star_cubicles_d(mode):
+    # Fig. 4, Fig. 5, Table 3: RRT* on cubicles, l = 2..6 robots (d = 6 l),
+    # for several N (Fig. 5 and Table 3 at the largest).
+    # l = 1 (d = 6) too, where the tree does grow, as a reference point.
+    iterations = [2000, 5000, 10000] if mode == "quick" else [10000, 20000, 40000, 80000]
+    out = []
+    for robots in range(1, 7):
+        for n in iterations:
+            scenario = f"cubicles:robots={robots}"
+            out.append(({"robots": robots, "d": 6 * robots, "N": n}, plan("rrt_star", scenario, n),
+                        f"rrt_star_cubicles_d {scenario} N={n}", "nncd_rrt_star", n / 2.5e4))
+    return out
+
+
+def sprm_star_hypercube(mode):
+    # Fig. 6a (R-NN) and 6b (K-NN): sPRM* on the d-dimensional hypercube with
+    # a centred obstacle of measure mu, n = 5000 vertices (samples drawn:
+    # n / (1 - mu), so that n of them are valid in expectation).
+    if mode == "quick":
+        ds, n = [2, 4, 6, 8, 10, 12, 16, 20], 5000
+    else:
+        ds, n = [2, 4, 6, 8, 10, 12, 14, 16, 20, 24, 28, 32], 5000
+    out = []
+    for connect in ("rnn", "knn"):
+        for mu in (0.0, 0.25, 0.5):
+            for d in ds:
+                scenario = f"hypercube:d={d},mu={mu:g}"
+                samples = round(n / (1 - mu))
+                est = (samples / 5000) ** 2 * (0.3 + 0.1 * d if connect == "rnn" else 0.2)
+                out.append(({"connect": connect, "mu": mu, "d": d, "n": n},
+                            plan("sprm_star", scenario, samples, "--connect", connect),
+                            f"sprm_star_hypercube {scenario} n={n}", f"nncd_sprm_star_{connect}", est))
+    return out
+
+
+def lbt_rrt_polygons(mode):
+    # Fig. 7, Table 4: LBT-RRT (epsilon 0.4) with 8 robots among a growing
+    # number of random polygons, two random sequences (the scenario's seed).
+    # Our polygons leave less room than OMPL.app's: with 8 robots the tree
+    # stops growing past ~10 polygons, so the quick sequence stops there.
+    counts = [0, 1, 2, 3, 4, 6, 8, 12] if mode == "quick" else [0, 1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 50]
+    n = 4000
+    out = []
+    for sequence in (1, 2):
+        for polygons in counts:
+            scenario = f"random_polygons:robots=8,polygons={polygons},seed={sequence}"
+            out.append(({"sequence": sequence, "polygons": polygons, "N": n}, plan("lbt_rrt", scenario, n),
+                        f"lbt_rrt_polygons {scenario} N={n}", "nncd_lbt_rrt", n / 4000 * 1.5))
+    return out
+
+
+def rrt_star_cubicles_res(mode):
+    # Fig. 8, Table 5: RRT* on cubicles against the LP resolution RES, the
+    # robot inflated so that motions checked at RES stay collision free.
+    # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent. Our cubicles
+    # floor is ~36 across (extent) for a 1 m robot that starts 0.1 m from a
+    # desk: inflated for RES = 2% (a 0.6 m margin) it no longer fits at its
+    # start, so we sweep four doublings up to 1%.
+    n = 5000 if mode == "quick" else 25000
+    res = [0.00125, 0.0025, 0.005, 0.01]
+    return [({"res": r, "N": n}, plan("rrt_star", "cubicles:robots=1", n, "--res", r, "--inflate"),
+             f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
+
+
+def lazy_sprm_star_cost(mode):
+    # Fig. 9b: Lazy-sPRM*'s solution cost against time, R-NN with and without
+    # the Sec. 5.3 heuristic and K-NN, on cubicles (the paper's scene) and on
+    # random_polygons with 2 robots (R2^2 x SO2^2, where the heuristic's
+    # projected radius exceeds r_n at these n; on our cubicles it does not).
+    ns = [250, 500, 1000, 2000, 4000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
+    out = []
+    for scenario in ("cubicles:robots=1", "random_polygons:robots=2,polygons=20"):
+        for connect in ("rnn", "rnn-heuristic", "knn"):
+            for n in ns:
+                out.append(({"scenario": scenario, "connect": connect, "n": n},
+                            plan("lazy_sprm_star", scenario, n, "--connect", connect),
+                            f"lazy_sprm_star_cost {scenario} n={n}", f"nncd_lazy_sprm_star_{connect}",
+                            n / 4000 * 2))
+    return out
+
+
+def nn_backends(mode):
+    # Beyond the paper: the whole planner's time and chi against the NN
+    # structure, the paper's closing claim that a better NN structure pays.
+    quick = mode == "quick"
+    cases = [
+        ("sprm_star", "hypercube:d=8,mu=0.25", 2000 if quick else 5000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+        ("lazy_sprm_star", "grid3d:cells=2", 10000 if quick else 40000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+        ("rrt_star", "cubicles:robots=1", 5000 if quick else 25000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+    ]
+    out = []
+    for planner, scenario, n, backends in cases:
+        for nn in backends:
+            out.append(({"planner": planner, "scenario": scenario, "n": n, "nn": nn},
+                        plan(planner, scenario, n, "--nn", nn),
+                        f"nn_backends {planner} {scenario} n={n}", f"nncd_{planner}_{nn}", n / 5000))
+    return out
+
+
+EXPERIMENTS = [
+    Experiment("mplb_grid3d", "Fig. 1, Fig. 3, Table 2", mplb_grid3d),
+    Experiment("rrt_star_cubicles_d", "Fig. 4, Fig. 5, Table 3", rrt_star_cubicles_d),
+    Experiment("sprm_star_hypercube", "Fig. 6a, Fig. 6b", sprm_star_hypercube),
+    Experiment("lbt_rrt_polygons", "Fig. 7, Table 4", lbt_rrt_polygons),
+    Experiment("rrt_star_cubicles_res", "Fig. 8, Table 5", rrt_star_cubicles_res),
+    Experiment("lazy_sprm_star_cost", "Fig. 9b", lazy_sprm_star_cost),
+    Experiment("nn_backends", "beyond the paper: NN backends", nn_backends),
+]
+
+
+TINY_N = 300  # "tiny": quick's first and last points per experiment, --n capped, 2 runs
+
+
+def tiny(points):
+    out = []
+    for point, argv, log_experiment, log_planner, est in points[:1] + points[1:][-1:]:
+        argv = list(argv)
+        i = argv.index("--n") + 1
+        argv[i] = str(min(int(argv[i]), TINY_N))
+        out.append((point, argv, log_experiment, log_planner, est * int(argv[i]) / 1e4))
+    return out
+
+
+def enumerate_jobs(mode, seeds=None, only=None):
+    """Every job of the study, in index order (deterministic)."""
+    jobs = []
+    for exp in EXPERIMENTS:
+        if only and exp.name not in only:
+            continue
+        count = seeds if seeds is not None else exp.seeds.get(mode, 2)
+        points = tiny(exp.build("quick")) if mode == "tiny" else exp.build(mode)
+        for point, argv, log_experiment, log_planner, est in points:
+            for seed in range(1, count + 1):
+                jobs.append(Job(exp.name, point, seed, argv + ["--seed", str(seed)], log_experiment, log_planner,
+                                est))
+    for i, job in enumerate(jobs):
+        job.index = i
+        job.id = f"{job.experiment}/{point_key(job.point)}/seed={job.seed}"
+    return jobs
+
+
+def manifest(jobs):
+    text = json.dumps([[j.id, j.argv] for j in jobs], separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+# --- the machine and the build ------------------------------------------------
+
+def machine_info():
+    cpu = "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        load = None
+    return {"host": platform.node(), "cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
+            "load_at_start": load}
+
+
+def build_info(nncd):
+    info = {"nncd": os.path.abspath(nncd)}
+    try:
+        info["commit"] = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
+                                        text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        info["commit"] = "unknown"
+    cache = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(nncd))), "CMakeCache.txt")
+    try:
+        with open(cache) as f:
+            for line in f:
+                for key in ("CMAKE_BUILD_TYPE", "CMAKE_CXX_COMPILER", "CMAKE_CXX_FLAGS_RELEASE"):
+                    if line.startswith(key + ":"):
+                        info[key] = line.split("=", 1)[1].strip()
+    except OSError:
+        pass
+    return info
+
+
+# --- running ------------------------------------------------------------------
+
+def fmt_time(seconds):
+    seconds = int(round(seconds))
+    return f"{seconds // 60}m{seconds % 60:02d}s"
+
+
+class ProgressBar:
+    """Jobs done, elapsed and time left on stderr. The time left weighs the
+    remaining jobs by their cost estimates, calibrated by the jobs done."""
+
+    def __init__(self, jobs, stream=sys.stderr):
+        self.total = len(jobs)
+        self.est_total = sum(j.est_s for j in jobs) or 1.0
+        self.est_done = 0.0
+        self.done = self.failed = 0
+        self.start = time.monotonic()
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.last_line = 0.0
+        self.lock = threading.Lock()
+
+    def update(self, job, ok):
+        with self.lock:
+            self.done += 1
+            self.failed += 0 if ok else 1
+            self.est_done += job.est_s
+            elapsed = time.monotonic() - self.start
+            left = elapsed * (self.est_total - self.est_done) / max(self.est_done, 1e-9)
+            width = 30
+            filled = int(width * self.done / max(self.total, 1))
+            line = (f"study [{'#' * filled}{'.' * (width - filled)}] {self.done}/{self.total} jobs"
+                    f"{f', {self.failed} failed' if self.failed else ''}, {fmt_time(elapsed)} elapsed,"
+                    f" ~{fmt_time(left)} left ({job.experiment})")
+            if self.tty:
+                self.stream.write("\r" + line.ljust(110))
+                if self.done == self.total:
+                    self.stream.write("\n")
+            elif self.done == self.total or time.monotonic() - self.last_line > 15:
+                self.stream.write(line + "\n")
+                self.last_line = time.monotonic()
+            self.stream.flush()
+
+
+def run_job(nncd, job, timeout):
+    t0 = time.monotonic()
+    try:
+        proc = subprocess.run([nncd, *job.argv], capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        return {"job": job.record(), "wall_s": time.monotonic() - t0, "error": f"timed out after {timeout:.0f} s"}
+    wall = time.monotonic() - t0
+    if proc.returncode != 0:
+        message = proc.stderr.strip().splitlines()[-1:] or [f"exit {proc.returncode}"]
+        return {"job": job.record(), "wall_s": wall, "error": message[0]}
+    try:
+        result = json.loads(proc.stdout)
+    except json.JSONDecodeError as e:
+        return {"job": job.record(), "wall_s": wall, "error": f"nncd printed no JSON object: {e}"}
+    return {"job": job.record(), "wall_s": wall, "result": result}
+
+
+def parse_shard(text):
+    try:
+        i, n = (int(x) for x in text.split("/"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--shard: expected i/N with integers 0 <= i < N, got '{text}'")
+    if n < 1 or not 0 <= i < n:
+        raise argparse.ArgumentTypeError(f"--shard: expected 0 <= i < N, got '{text}'")
+    return i, n
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    size = ap.add_mutually_exclusive_group()
+    size.add_argument("--full", action="store_true", help="the paper's sizes and 50 runs per point")
+    size.add_argument("--tiny", action="store_true",
+                      help=f"first and last points per experiment, n <= {TINY_N}, 2 runs (seconds: for tests)")
+    ap.add_argument("--seeds", type=int, help="runs per point (default: 3 quick, 50 full)")
+    ap.add_argument("--only", help="comma-separated experiments (default: all)")
+    ap.add_argument("--jobs", type=int, default=1, help="jobs run at once (default 1)")
+    ap.add_argument("--shard", type=parse_shard, default=(0, 1), help="i/N: run the jobs with index %% N == i")
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "study"), help="output directory")
+    ap.add_argument("--nncd", default=os.path.join(ROOT, "build", "bin", "nncd"), help="the nncd binary")
+    ap.add_argument("--timeout-factor", type=float, default=30.0,
+                    help="a job is killed after 60 s + this x its cost estimate")
+    ap.add_argument("--list", action="store_true", help="print the jobs (index, id, argv) and exit")
+    args = ap.parse_args(argv)
+
+    names = [e.name for e in EXPERIMENTS]
+    only = None
+    if args.only:
+        only = args.only.split(",")
+        unknown = [x for x in only if x not in names]
+        if unknown:
+            ap.error(f"--only: unknown experiment(s) {', '.join(unknown)}; known: {', '.join(names)}")
+    if args.seeds is not None and args.seeds < 1:
+        ap.error("--seeds: expected a positive integer")
+    if args.jobs < 1:
+        ap.error("--jobs: expected a positive integer")
+    mode = "full" if args.full else "tiny" if args.tiny else "quick"
+    jobs = enumerate_jobs(mode, args.seeds, only)
+    index, count = args.shard
+    mine = [j for j in jobs if j.index % count == index]
+
+    if args.list:
+        for j in mine:
+            print(j.index, j.id, " ".join(j.argv), sep="\t")
+        return 0
+    if not os.access(args.nncd, os.X_OK):
+        ap.error(f"--nncd: '{args.nncd}' is not an executable (build the release preset first)")
+
+    os.makedirs(args.out, exist_ok=True)
+    name = "runs.jsonl" if count == 1 else f"runs.shard-{index}-of-{count}.jsonl"
+    path = os.path.join(args.out, name)
+    header = {"nncd_study": STUDY_FORMAT, "mode": mode if args.seeds is None else f"{mode},seeds={args.seeds}",
+              "manifest": manifest(jobs), "jobs_total": len(jobs), "shard": {"index": index, "count": count},
+              "jobs_parallel": args.jobs, "experiments": only or names, "machine": machine_info(),
+              "build": build_info(args.nncd), "started": datetime.datetime.now().astimezone().isoformat()}
+    if only:
+        header["mode"] += ",only=" + ",".join(only)
+    print(f"study: {len(mine)} of {len(jobs)} jobs ({mode}, shard {index}/{count}, {args.jobs} at a time) -> {path}",
+          file=sys.stderr)
+    bar = ProgressBar(mine)
+    failures = []
+    with open(path, "w") as out:
+        out.write(json.dumps(header) + "\n")
+        out.flush()
+        write_lock = threading.Lock()
+
+        def one(job):
+            record = run_job(args.nncd, job, 60 + args.timeout_factor * job.est_s)
+            with write_lock:
+                out.write(json.dumps(record) + "\n")
+                out.flush()
+                if "error" in record:
+                    failures.append(f"{job.id}: {record['error']}")
+            bar.update(job, "error" not in record)
+
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            for future in [pool.submit(one, j) for j in mine]:
+                future.result()
+    for line in failures[:20]:
+        print(f"study: FAILED {line}", file=sys.stderr)
+    print(f"study: wrote {path} ({len(mine)} jobs, {len(failures)} failed) in {fmt_time(time.monotonic() - bar.start)}",
+          file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
