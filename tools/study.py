@@ -67,7 +67,7 @@ class Experiment:
     name: str
     figures: str  # e.g. "Fig. 4, Fig. 5, Table 3"
     build: object  # (mode) -> [(point, argv without --seed, log experiment, log planner, est_s)]
-    seeds: dict = field(default_factory=lambda: {"quick": 3, "full": 50})
+    seeds: dict = field(default_factory=lambda: {"quick": 5, "full": 50})
 
 
 def plan(planner, scenario, n, *extra):
@@ -91,7 +91,7 @@ def mplb_grid3d(mode):
     # samples (the paper's 1,600 ... 12,800). On grid3d:cells=2 about 1
     # sample in 11 is valid, so the samples drawn are ~11 n; MPLB solves
     # from ~1,700 valid samples, and its LP counts are the paper's order.
-    ns = [5000, 10000, 20000, 40000] if mode == "quick" else [20000, 40000, 80000, 160000]
+    ns = [5000, 10000, 20000, 40000, 80000] if mode == "quick" else [20000, 40000, 80000, 160000]
     scenario = "grid3d:cells=2"
     return [({"samples": n}, plan("mplb", scenario, n), f"mplb_grid3d {scenario} samples={n}", "nncd_mplb",
              n / 2300) for n in ns]
@@ -101,7 +101,7 @@ def rrt_star_cubicles_d(mode):
     # Fig. 4, Fig. 5, Table 3: RRT* on cubicles, l = 2..6 robots (d = 6 l),
     # for several N (Fig. 5 and Table 3 at the largest).
     # l = 1 (d = 6) too, where the tree does grow, as a reference point.
-    iterations = [2000, 5000, 10000] if mode == "quick" else [10000, 20000, 40000, 80000]
+    iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
     out = []
     for robots in range(1, 7):
         for n in iterations:
@@ -155,7 +155,7 @@ def rrt_star_cubicles_res(mode):
     # floor is ~36 across (extent) for a 1 m robot that starts 0.1 m from a
     # desk: inflated for RES = 2% (a 0.6 m margin) it no longer fits at its
     # start, so we sweep four doublings up to 1%.
-    n = 5000 if mode == "quick" else 25000
+    n = 10000 if mode == "quick" else 25000
     res = [0.00125, 0.0025, 0.005, 0.01]
     return [({"res": r, "N": n}, plan("rrt_star", "cubicles:robots=1", n, "--res", r, "--inflate"),
              f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
@@ -166,7 +166,7 @@ def lazy_sprm_star_cost(mode):
     # the Sec. 5.3 heuristic and K-NN, on cubicles (the paper's scene) and on
     # random_polygons with 2 robots (R2^2 x SO2^2, where the heuristic's
     # projected radius exceeds r_n at these n; on our cubicles it does not).
-    ns = [250, 500, 1000, 2000, 4000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
+    ns = [250, 500, 1000, 2000, 4000, 8000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
     out = []
     for scenario in ("cubicles:robots=1", "random_polygons:robots=2,polygons=20"):
         for connect in ("rnn", "rnn-heuristic", "knn"):
@@ -183,9 +183,9 @@ def nn_backends(mode):
     # structure, the paper's closing claim that a better NN structure pays.
     quick = mode == "quick"
     cases = [
-        ("sprm_star", "hypercube:d=8,mu=0.25", 2000 if quick else 5000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
-        ("lazy_sprm_star", "grid3d:cells=2", 10000 if quick else 40000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
-        ("rrt_star", "cubicles:robots=1", 5000 if quick else 25000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+        ("sprm_star", "hypercube:d=8,mu=0.25", 5000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+        ("lazy_sprm_star", "grid3d:cells=2", 20000 if quick else 80000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
+        ("rrt_star", "cubicles:robots=1", 10000 if quick else 25000, ["linear", "kd_tree", "gnat", "cgal_kd"]),
     ]
     out = []
     for planner, scenario, n, backends in cases:
@@ -199,7 +199,8 @@ def nn_backends(mode):
 EXPERIMENTS = [
     Experiment("mplb_grid3d", "Fig. 1, Fig. 3, Table 2", mplb_grid3d),
     Experiment("rrt_star_cubicles_d", "Fig. 4, Fig. 5, Table 3", rrt_star_cubicles_d),
-    Experiment("sprm_star_hypercube", "Fig. 6a, Fig. 6b", sprm_star_hypercube),
+    # 3 runs per point in quick mode: R-NN at d = 20 reports ~n^2 / 4 pairs.
+    Experiment("sprm_star_hypercube", "Fig. 6a, Fig. 6b", sprm_star_hypercube, {"quick": 3, "full": 50}),
     Experiment("lbt_rrt_polygons", "Fig. 7, Table 4", lbt_rrt_polygons),
     Experiment("rrt_star_cubicles_res", "Fig. 8, Table 5", rrt_star_cubicles_res),
     Experiment("lazy_sprm_star_cost", "Fig. 9b", lazy_sprm_star_cost),
@@ -359,7 +360,7 @@ def main(argv=None):
     size.add_argument("--full", action="store_true", help="the paper's sizes and 50 runs per point")
     size.add_argument("--tiny", action="store_true",
                       help=f"first and last points per experiment, n <= {TINY_N}, 2 runs (seconds: for tests)")
-    ap.add_argument("--seeds", type=int, help="runs per point (default: 3 quick, 50 full)")
+    ap.add_argument("--seeds", type=int, help="runs per point (default: 5 quick, 3 for the hypercube; 50 full)")
     ap.add_argument("--only", help="comma-separated experiments (default: all)")
     ap.add_argument("--jobs", type=int, default=1, help="jobs run at once (default 1)")
     ap.add_argument("--shard", type=parse_shard, default=(0, 1), help="i/N: run the jobs with index %% N == i")
