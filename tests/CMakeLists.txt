@@ -32,17 +32,17 @@ add_test(NAME cli.collide_prints_answers
          COMMAND sh -c "printf '0.5,0.5\\n0.1,0.1\\n' > cli_poses.csv; $<TARGET_FILE:nncd> collide --scenario hypercube:d=2 --poses cli_poses.csv")
 set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSION "^0\n1\n$")
 
-nncd_test(test_nn_kd_tree test_nn_kd_tree.cpp)
-target_link_libraries(test_nn_kd_tree PRIVATE nncd::nn_factory nncd::volume)
+# The oracle harness, compiled once for every dispatched space and shared by
+# the NN test binaries (each instantiating it cost more than its own tests).
+add_library(nncd_test_nn_oracle STATIC nn_oracle.cpp)
+target_link_libraries(nncd_test_nn_oracle PUBLIC GTest::gtest nncd::nn_factory nncd::volume)
+target_include_directories(nncd_test_nn_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+nncd_target_defaults(nncd_test_nn_oracle)
 
-nncd_test(test_nn_gnat test_nn_gnat.cpp)
-target_link_libraries(test_nn_gnat PRIVATE nncd::nn_factory nncd::volume)
-
-nncd_test(test_nn_random_grid test_nn_random_grid.cpp)
-target_link_libraries(test_nn_random_grid PRIVATE nncd::nn_factory nncd::volume)
-
-nncd_test(test_nn_cgal_kd test_nn_cgal_kd.cpp)
-target_link_libraries(test_nn_cgal_kd PRIVATE nncd::nn_factory nncd::volume)
+foreach(backend kd_tree gnat random_grid cgal_kd)
+  nncd_test(test_nn_${backend} test_nn_${backend}.cpp)
+  target_link_libraries(test_nn_${backend} PRIVATE nncd_test_nn_oracle)
+endforeach()
 
 nncd_test(test_fcl_checker test_fcl_checker.cpp alloc_counter.cpp)
 target_include_directories(test_fcl_checker PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)

@@ -27,13 +27,13 @@ std::vector<Id> iota_ids(std::size_t n) {
 
 // For the harness: designed for the radius r_n it queries with (0.5 when it
 // has fewer than two states, as the harness does); larger radii scan.
-auto grid_maker(RandomGridOptions base = {}) {
-  return [base](const auto& space, const StateStore& store) -> std::unique_ptr<NearestNeighbors> {
-    RandomGridOptions o = base;
-    o.radius = store.size() > 1 ? connection_radius(space.atoms(), store.size(), 1.0).r_n : 0.5;
-    o.beyond_radius = GridBeyondRadius::kLinearScan;
-    return std::make_unique<RandomGrid<std::decay_t<decltype(space)>>>(space, store, o);
-  };
+test::Backend grid_maker(RandomGridOptions base = {}) {
+  NnBackendOptions options;
+  options.random_grid = base;
+  options.random_grid.beyond_radius = GridBeyondRadius::kLinearScan;
+  return {"random_grid", options, [](NnBackendOptions& o, const std::vector<Atom>& atoms, std::size_t n) {
+            o.random_grid.radius = n > 1 ? connection_radius(atoms, n, 1.0).r_n : 0.5;
+          }};
 }
 
 class RandomGridOracle : public ::testing::TestWithParam<std::string> {};
