@@ -14,6 +14,9 @@ option(NNCD_BUILD_TESTS "Build the tests" ${NNCD_TOP_LEVEL})
 option(NNCD_BUILD_BENCHMARKS "Build the bench binary" ${NNCD_TOP_LEVEL})
 option(NNCD_BUILD_APPS "Build the nncd command-line tool" ${NNCD_TOP_LEVEL})
 option(NNCD_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
+# The libraries holding the parsers of untrusted input (spec, CSV, .cfg,
+# meshes, scenario specs): instrumented for libFuzzer's coverage in NNCD_FUZZ.
+set(NNCD_FUZZ_INSTRUMENTED nncd_space nncd_io nncd_scenario)
 if(NNCD_FUZZ)
   set(NNCD_BUILD_TESTS OFF)
   set(NNCD_BUILD_BENCHMARKS OFF)

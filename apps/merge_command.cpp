@@ -38,6 +38,9 @@
 // `out`: one JSON line {"out", "jobs", "jobs_total", "jobs_missing",
 // "shards", "ompl_logs"}.
 //
+// --gbench FILE writes the jobs as Google Benchmark JSON, one run per job
+// (write_gbench below says how a result maps to a run).
+//
 // --ompl-log DIR writes one OMPL benchmark log (io/ompl_benchmark_log.hpp)
 // per distinct job.log.experiment, DIR/<experiment as a token>.log: one
 // planner per job.log.planner, one run per job in index order, with the
@@ -71,7 +74,7 @@ using Json = nlohmann::ordered_json;
 
 struct MergeArgs {
   std::vector<std::string> shards;
-  std::string out, ompl_log;
+  std::string out, ompl_log, gbench;
   bool allow_partial = false;
 };
 
@@ -440,6 +443,95 @@ std::vector<std::string> write_ompl_logs(const std::string& dir, const Json& mer
   return written;
 }
 
+// --- Google Benchmark JSON --------------------------------------------------
+// The jobs as Google Benchmark's --benchmark_out JSON, so that what reads
+// bench's output (its compare.py, tools/bench_ratios.py) reads the study too.
+// One run per job: run_name is the job id without its seed (the point), and
+// the seeds of a point are its repetitions; family_index numbers the
+// experiments, per_family_instance_index the points of one; real_time and
+// cpu_time are the planner's total seconds (time_unit "s"); every time_s
+// entry is a counter "<key>_s", every count "n_<key>", and the result's
+// other numbers (chi, cost where solved, vertices, edges, margin, ...) keep
+// their keys, solved as 0/1. An error job is a run with error_occurred.
+
+std::string point_of(const std::string& id) {
+  const std::size_t slash = id.rfind("/seed=");
+  return slash == std::string::npos ? id : id.substr(0, slash);
+}
+
+Json gbench_run(const Json& line, std::size_t family, std::size_t instance, std::size_t repetitions,
+                std::size_t repetition) {
+  const std::string id = line["job"]["id"].get<std::string>();
+  Json run;
+  run["name"] = point_of(id);
+  run["family_index"] = family;
+  run["per_family_instance_index"] = instance;
+  run["run_name"] = point_of(id);
+  run["run_type"] = "iteration";
+  run["repetitions"] = repetitions;
+  run["repetition_index"] = repetition;
+  run["threads"] = 1;
+  run["iterations"] = 1;
+  if (line.contains("error")) {
+    run["error_occurred"] = true;
+    run["error_message"] = line["error"];
+    return run;
+  }
+  const Json& result = line["result"];
+  const double total = result.contains("time_s") && result["time_s"].contains("total")
+                           ? result["time_s"]["total"].get<double>()
+                           : line["wall_s"].get<double>();
+  run["real_time"] = total;
+  run["cpu_time"] = total;
+  run["time_unit"] = "s";
+  for (const auto& [key, value] : result.items()) {
+    if (key == "time_s" && value.is_object()) {
+      for (const auto& [k, t] : value.items())
+        if (t.is_number() && k != "total") run[k + "_s"] = t;
+    } else if (key == "counts" && value.is_object()) {
+      for (const auto& [k, c] : value.items())
+        if (c.is_number()) run["n_" + k] = c;
+    } else if (value.is_boolean()) {
+      run[key] = value.get<bool>() ? 1 : 0;
+    } else if (value.is_number()) {
+      run[key] = value;
+    }
+  }
+  return run;
+}
+
+void write_gbench(const std::string& path, const Json& merged_header, const std::map<std::uint64_t, Job>& jobs) {
+  std::map<std::string, std::size_t> family, instance, repetitions, seen;
+  std::map<std::string, std::size_t> instances_of;  // points per experiment, so far
+  for (const auto& [index, job] : jobs) {
+    const std::string experiment = job.line["job"].value("experiment", std::string());
+    const std::string point = point_of(job.id);
+    family.emplace(experiment, family.size());
+    if (instance.emplace(point, instances_of[experiment]).second) ++instances_of[experiment];
+    ++repetitions[point];
+  }
+  Json benchmarks = Json::array();
+  for (const auto& [index, job] : jobs) {
+    const std::string point = point_of(job.id);
+    benchmarks.push_back(gbench_run(job.line, family[job.line["job"].value("experiment", std::string())],
+                                    instance[point], repetitions[point], seen[point]++));
+  }
+  const Json& first = merged_header["merged_from"].front();
+  Json context;
+  context["date"] = first.value("started", std::string());
+  context["host_name"] = first.contains("machine") ? first["machine"].value("host", std::string()) : std::string();
+  context["executable"] = "nncd plan (the study's jobs)";
+  context["num_cpus"] = first.contains("machine") ? first["machine"].value("cores", 0) : 0;
+  context["library_build_type"] = "release";
+  context["nncd_study"] = Json{{"mode", merged_header["mode"]}, {"manifest", merged_header["manifest"]},
+                               {"jobs_total", merged_header["jobs_total"]}};
+  std::ofstream file(path, std::ios::binary);
+  if (!file) throw InputError("--gbench " + path + ": cannot open for writing");
+  file << Json{{"context", context}, {"benchmarks", benchmarks}}.dump(1) << '\n';
+  file.close();
+  if (!file) throw InputError("--gbench " + path + ": write failed");
+}
+
 // --- the command ---------------------------------------------------------
 
 int run_merge(const MergeArgs& args, std::ostream& out) {
@@ -523,6 +615,7 @@ int run_merge(const MergeArgs& args, std::ostream& out) {
   for (const auto& [index, job] : jobs) text += job.line.dump() + "\n";
   std::vector<std::string> logs;
   if (need_log) logs = write_ompl_logs(args.ompl_log, header, jobs);
+  if (!args.gbench.empty()) write_gbench(args.gbench, header, jobs);
   {
     std::ofstream file(args.out, std::ios::binary);
     if (!file) throw InputError("--out " + args.out + ": cannot open for writing");
@@ -549,6 +642,7 @@ void add_merge_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("shards", args->shards, "the shard files, in any order")->required();
   cmd->add_option("--out", args->out, "the merged file to write")->required();
   cmd->add_option("--ompl-log", args->ompl_log, "also write one OMPL benchmark log per experiment into this directory");
+  cmd->add_option("--gbench", args->gbench, "also write the jobs as Google Benchmark JSON (one run per job)");
   cmd->add_flag("--allow-partial", args->allow_partial, "merge even when jobs are missing");
   cmd->callback([args, &out, &exit_code] { exit_code = run_merge(*args, out); });
 }

@@ -19,9 +19,12 @@ function(nncd_target_defaults target)
                                              -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
-  if(NNCD_FUZZ)
-    # Coverage (and the sanitizers) in the libraries too: the parsers that
-    # libFuzzer drives live there, and without their edges it fuzzes blind.
+  if(NNCD_FUZZ AND target IN_LIST NNCD_FUZZ_INSTRUMENTED)
+    # Coverage (and the sanitizers) in the libraries with the parsers that
+    # libFuzzer drives: without their edges it fuzzes blind. Not in the
+    # collision library, whose precomputation (clearance fields, BVHs) the
+    # pose fuzzer's problems need at start-up: instrumented, it took longer
+    # than the whole fuzzing budget.
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
   endif()
 endfunction()

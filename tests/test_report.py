@@ -27,6 +27,7 @@ DATA = os.path.join(HERE, "data")
 NNCD = os.path.join(ROOT, "build", "bin", "nncd")
 
 FIGURES = ["fig1_mplb_breakdown", "fig3_mplb_chi", "fig4_rrt_star_chi_d", "fig5_rrt_star_breakdown_d",
+           "fig4_rrt_star_chi_d_open", "fig5_rrt_star_breakdown_d_open",
            "fig6a_sprm_star_rnn", "fig6b_sprm_star_knn", "fig7_lbt_rrt_chi_m", "fig8_rrt_star_chi_res",
            "fig9b_lazy_sprm_star_cost", "beyond_nn_backends"]
 HEADINGS = ["Fig. 1", "Fig. 3", "Table 2", "Fig. 4", "Fig. 5", "Table 3", "Fig. 6a", "Fig. 6b", "Fig. 7",

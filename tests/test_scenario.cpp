@@ -219,6 +219,29 @@ TEST(Cubicles, EveryRobotCountIsFree) {
   }
 }
 
+TEST(Cubicles, UnfurnishedKeepsTheWallsOnly) {
+  const Problem furnished = make_scenario("cubicles:robots=2");
+  const Problem open = make_scenario("cubicles:robots=2,furniture=0");
+  EXPECT_EQ(open.name, "cubicles:furniture=0,robots=2");
+  EXPECT_EQ(make_scenario("cubicles:furniture=1,robots=2").name, "cubicles:robots=2");
+  EXPECT_EQ(open.start, furnished.start);
+  EXPECT_EQ(open.goal, furnished.goal);
+  EXPECT_LT(open.triangle_count(), furnished.triangle_count());
+  // Where partition 1 of section 0 stands (x = 2.5) is free without furniture;
+  // the walls and their doorways stay.
+  const std::vector<Pose> poses = {
+      {"start", open.start, true},
+      {"goal", open.goal, true},
+      {"robot 0 where partition 1 stands", with_pose(open.start, 0, {2.5, 3.0, 1.0, 0, 0, 0, 1}), true},
+      {"robot 0 where the desk of the second bay stands", with_pose(open.start, 0, {2.9, 1.2, 0.5, 0, 0, 0, 1}), true},
+      {"robot 0 through the wall between sections 0 and 1", with_pose(open.start, 0, {10.0, 4.0, 1.0, 0, 0, 0, 1}),
+       false},
+      {"robot 0 in the doorway between sections 0 and 1", with_pose(open.start, 0, {10.0, 1.2, 1.0, 0, 0, 0, 1}), true},
+  };
+  expect_answers(open, kRigidKinds, poses);
+  EXPECT_THROW(make_scenario("cubicles:furniture=2"), InputError);
+}
+
 TEST(RandomPolygons, KnownAnswers) {
   const Problem p = make_scenario("random_polygons");  // 50 polygons, 8 robots
   ASSERT_TRUE(p.scene);
@@ -293,7 +316,8 @@ TEST(ScenarioSpec, DefaultsAndCanonicalNames) {
 TEST(ScenarioSpec, CanonicalNamesRoundTrip) {
   for (const char* spec : {"hypercube", "hypercube:d=64,mu=0.3", "hypercube:mu=0", "grid3d:cells=3,jitter=0.1,seed=4",
                            "grid3d:jitter=0", "random_polygons:polygons=20,robots=8", "random_polygons:robots=3,seed=5",
-                           "cubicles:robots=1", "cubicles:robots=6"}) {
+                           "cubicles:robots=1", "cubicles:robots=6", "cubicles:robots=4,furniture=0",
+                           "cubicles:furniture=1"}) {
     const Problem p = make_scenario(spec);
     const Problem q = make_scenario(p.name);
     EXPECT_TRUE(same_problem(p, q)) << spec << " -> " << p.name;

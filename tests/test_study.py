@@ -83,7 +83,8 @@ def main():
         run(nncd, "merge", "--out", merged_whole, "--ompl-log", os.path.join(tmp, "log-whole"),
             os.path.join(whole, "runs.jsonl"))
         # Shards in reverse order: the merge sorts by job index.
-        run(nncd, "merge", "--out", merged_shards, "--ompl-log", os.path.join(tmp, "log-shards"),
+        gbench = os.path.join(tmp, "runs.gbench.json")
+        run(nncd, "merge", "--out", merged_shards, "--ompl-log", os.path.join(tmp, "log-shards"), "--gbench", gbench,
             *reversed(shard_files))
 
         head_w, jobs_w = read_runs(merged_whole)
@@ -104,6 +105,18 @@ def main():
         logs_w, logs_s = log_summary(os.path.join(tmp, "log-whole")), log_summary(os.path.join(tmp, "log-shards"))
         check(len(logs_w) > 0, f"OMPL logs written ({len(logs_w)})")
         check(logs_w == logs_s, "the OMPL logs of the shards hold the same experiments, planners and run counts")
+
+        with open(gbench) as f:
+            runs = json.load(f)["benchmarks"]
+        check(len(runs) == len(jobs_s), f"Google Benchmark JSON: one run per job ({len(runs)})")
+        by_point = {}
+        for b in runs:
+            by_point.setdefault(b["run_name"], []).append(b)
+        check(all(sorted(b["repetition_index"] for b in bs) == list(range(len(bs))) and
+                  all(b["repetitions"] == len(bs) for b in bs) for bs in by_point.values()),
+              "Google Benchmark JSON: the seeds of a point are its repetitions")
+        check(all("real_time" in b and b["time_unit"] == "s" and "chi" in b and "n_cd" in b for b in runs
+                  if not b.get("error_occurred")), "Google Benchmark JSON: times and counters of every run")
 
         out = os.path.join(tmp, "report")
         run(PY, REPORT, "--runs", merged_shards, "--out", out, "--nncd", nncd)

@@ -490,25 +490,32 @@ def section_mplb(study, figures):
     return finish(study, exp, "fig1", "Fig. 1, Fig. 3, Table 2: MPLB on grid3d against n", body)
 
 
-def section_rrt_d(study, figures):
-    exp = "rrt_star_cubicles_d"
+# The two scenes of Figs. 4-5: our cubicles (furnished: partitions, beams,
+# desks) and its open rooms (walls and doorways only), closer to OMPL.app's.
+RRT_D_SCENES = [
+    ("rrt_star_cubicles_d", "fig4", "", "cubicles"),
+    ("rrt_star_cubicles_open_d", "fig4open", "_open", "cubicles:furniture=0 (walls and doorways only)"),
+]
+
+
+def section_rrt_d(study, figures, exp, anchor, suffix, scene):
     ns = study.values(exp, "N")
     body = [failure_note(study, exp)]
     series = [(f"N = {n:,}", [(p.point["d"], p) for p in sorted(study.of(exp, N=n),
                                                                   key=lambda p: p.point["d"])]) for n in ns]
-    body.append("### Fig. 4: chi of RRT* on cubicles against d\n\n" +
-                chi_plot(figures, "fig4_rrt_star_chi_d", "Fig. 4: RRT* on cubicles, chi against d (d = 6 l)",
+    body.append(f"### Fig. 4: chi of RRT* on {scene} against d\n\n" +
+                chi_plot(figures, f"fig4_rrt_star_chi_d{suffix}", f"Fig. 4: RRT* on {scene}, chi against d (d = 6 l)",
                          "d (C-space dimension)", series))
     big = ns[-1] if ns else None
     at_big = sorted(study.of(exp, N=big), key=lambda p: p.point["d"]) if big else []
-    body.append(f"### Fig. 5: time breakdown of RRT* on cubicles against d (N = {fmt(big)})\n\n" +
-                breakdown_plot(figures, "fig5_rrt_star_breakdown_d",
-                               f"Fig. 5: RRT* on cubicles, time per primitive, N = {fmt(big)}", "d",
+    body.append(f"### Fig. 5: time breakdown of RRT* on {scene} against d (N = {fmt(big)})\n\n" +
+                breakdown_plot(figures, f"fig5_rrt_star_breakdown_d{suffix}",
+                               f"Fig. 5: RRT* on {scene}, time per primitive, N = {fmt(big)}", "d",
                                [(p.point["d"], p) for p in at_big]))
     names = ["nn", "rnn", "cd", "lp_a", "lp_b", "cd_in_lp"]
     rows = [[p.point["d"], p.point["robots"], *counts_row(p, names), fmt_int(mean_vertices(p)), fmt_stat(p.stat(chi)),
              solved_cell(p)] for p in at_big]
-    body.append(f"### Table 3: operation counts of RRT* (means, N = {fmt(big)})\n\n" +
+    body.append(f"### Table 3: operation counts of RRT* on {scene} (means, N = {fmt(big)})\n\n" +
                 table(["d", "robots", "#NN", "#R-NN", "#CD", "#LP-A", "#LP-B", "#CD in LP", "vertices",
                        "chi [p20, p80]", "solved/runs"], rows))
     body.append(paper_table("Paper, Table 3 (N = 80K)", ["d", "#NN", "#R-NN", "#CD", "#LP-A", "#LP-B", "#CD in LP"],
@@ -528,31 +535,36 @@ def section_rrt_d(study, figures):
         tr_big = trend(ok, by_point("d"), chi)
         share_tr = trend(ok, by_point("d"), lambda r: t_nn(r) / total(r) if total(r) > 0 else None)
         slope_up = len(slopes) >= 2 and all(b > a for a, b in zip(slopes, slopes[1:]))
-        multi = [p for p in ok if p.point["robots"] >= 2]
-        max_vertices = max((mean_vertices(p) for p in multi), default=None)
         lpa_share = np.mean([r["counts"]["lp_a"] / p.point["N"] for p in ok for r in p.runs])
+        # How big the tree gets at each d decides which explanation the data support.
+        sizes = ", ".join(f"{fmt_int(mean_vertices(p))} at d = {p.point['d']}" for p in ok)
+        stuck = mean_vertices(ok[-1]) < 0.01 * big
+        why_tree = (f"Why: the tree's size after {fmt(big)} iterations (mean vertices: {sizes}). "
+                    + ("At the largest d RRT* almost never extends (every robot's steer must be free at once, "
+                       "and this scene is more cluttered per robot than OMPL.app's), so each NN query searches a "
+                       "tiny tree and stays cheap while every iteration still pays a CD call, which keeps chi low "
+                       "there. " if stuck else
+                       "The tree grows at every d, so NN queries search a real tree. "))
         body.append(
-            "**Paper vs nncd (Fig. 4, Table 3).** The paper: as d grows the number of unsuccessful iterations "
-            "grows, which \"induces a linear increase in chi for a given N\", and \"the slope of this line increases "
-            f"with N\". Ours: {'; '.join(per_n)}. The fitted slope {'increases' if slope_up else 'does not increase'} "
-            f"with N ({', '.join(fmt(s) for s in slopes) or DASH} per dimension). "
-            f"{verdict(None if tr_big.pairs < 3 else tr_big.sign == 1 and slope_up)} "
-            f"Why: our cubicles scene is more cluttered per robot than OMPL.app's, so with several robots RRT* "
-            f"almost never extends: with l >= 2 the tree has at most {fmt(max_vertices)} vertices (mean) after "
-            f"{fmt(big)} iterations, so each NN query searches a tiny tree and stays cheap while every iteration "
-            f"still pays a CD call; chi stays far below the paper's. Our #LP-A is {fmt(100 * lpa_share, 2)}% of N "
-            "where the paper's equals N: our rrt_star checks the new state by CD outside LP and calls LP-A only "
-            "when that state is valid, whereas OMPL's DiscreteMotionValidator checks it inside checkMotion; #LP-B "
-            "(rewiring) is tiny because the tiny tree leaves few neighbours to rewire. nncd's CD and kd-tree are "
-            "both faster than OMPL 1.1 + FCL, so the absolute chi differs too.")
+            f"**Paper vs nncd (Fig. 4, Table 3, {scene}).** The paper: as d grows the number of unsuccessful "
+            "iterations grows, which \"induces a linear increase in chi for a given N\", and \"the slope of this "
+            f"line increases with N\". Ours: {'; '.join(per_n)}. The fitted slope "
+            f"{'increases' if slope_up else 'does not increase'} with N "
+            f"({', '.join(fmt(s) for s in slopes) or DASH} per dimension). "
+            f"{verdict(None if tr_big.pairs < 3 else tr_big.sign == 1 and slope_up)} " + why_tree +
+            f"Our #LP-A is {fmt(100 * lpa_share, 2)}% of N where the paper's equals N: our rrt_star checks the new "
+            "state by CD outside LP and calls LP-A only when that state is valid, whereas OMPL's "
+            "DiscreteMotionValidator checks it inside checkMotion. nncd's CD and kd-tree are both faster than "
+            "OMPL 1.1 + FCL, so the absolute chi differs too.")
         body.append(
-            "**Paper vs nncd (Fig. 5).** The paper: at N = 80K, \"as d grows most of the time is spent on NN calls "
-            f"due to the increase in the portion of unsuccessful iterations\". Ours, at N = {fmt(big)}: NN's share "
-            f"of the total {share_tr}, {fmt(100 * nn_share(ok[0]), 2)}% at d = {ok[0].point['d']} and "
+            f"**Paper vs nncd (Fig. 5, {scene}).** The paper: at N = 80K, \"as d grows most of the time is spent on "
+            f"NN calls due to the increase in the portion of unsuccessful iterations\". Ours, at N = {fmt(big)}: NN's "
+            f"share of the total {share_tr}, {fmt(100 * nn_share(ok[0]), 2)}% at d = {ok[0].point['d']} and "
             f"{fmt(100 * nn_share(ok[-1]), 2)}% at d = {ok[-1].point['d']}; CD takes {fmt(100 * cd_share(ok[-1]), 2)}% "
-            f"there. {verdict(None if share_tr.pairs < 3 else share_tr.sign == 1 and nn_share(ok[-1]) > 0.5)} "
-            "Why: unsuccessful iterations cost a CD call each but, with the tree this small, almost no NN time.")
-    return finish(study, exp, "fig4", "Figs. 4, 5, Table 3: RRT* on cubicles against d", body)
+            f"there. {verdict(None if share_tr.pairs < 3 else share_tr.sign == 1 and nn_share(ok[-1]) > 0.5)}" +
+            (" Why: unsuccessful iterations cost a CD call each but, with the tree this small, almost no NN time."
+             if stuck else ""))
+    return finish(study, exp, anchor, f"Figs. 4, 5, Table 3: RRT* on {scene} against d", body)
 
 
 def section_hypercube(study, figures):
@@ -1069,7 +1081,8 @@ def build_report(runs_path, radii_path, bench_path, out_dir, nncd):
     bench = load_json(bench_path, "Google Benchmark") if bench_path else None
     study = Study(header, records)
     figures = Figures(out_dir)
-    sections = [section_header(header, study, runs_path), section_mplb(study, figures), section_rrt_d(study, figures),
+    sections = [section_header(header, study, runs_path), section_mplb(study, figures),
+                *(section_rrt_d(study, figures, *scene) for scene in RRT_D_SCENES),
                 section_hypercube(study, figures), section_lbt(study, figures, nncd), section_res(study, figures),
                 section_lazy(study, figures), section_backends(study, figures), section_radii(radii, radii_path),
                 section_bench(bench, bench_path)]

@@ -97,18 +97,29 @@ def mplb_grid3d(mode):
              n / 2300) for n in ns]
 
 
-def rrt_star_cubicles_d(mode):
-    # Fig. 4, Fig. 5, Table 3: RRT* on cubicles, l = 2..6 robots (d = 6 l),
-    # for several N (Fig. 5 and Table 3 at the largest).
-    # l = 1 (d = 6) too, where the tree does grow, as a reference point.
-    iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
-    out = []
-    for robots in range(1, 7):
-        for n in iterations:
-            scenario = f"cubicles:robots={robots}"
-            out.append(({"robots": robots, "d": 6 * robots, "N": n}, plan("rrt_star", scenario, n),
-                        f"rrt_star_cubicles_d {scenario} N={n}", "nncd_rrt_star", n / 2.5e4))
-    return out
+def rrt_star_against_d(name, scene):
+    """Fig. 4, Fig. 5, Table 3: RRT* on a cubicles scene, l = 1..6 robots
+    (d = 6 l; the paper's l = 2..6, l = 1 as a reference where the tree
+    grows), for several N (Fig. 5 and Table 3 at the largest)."""
+    def build(mode):
+        iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
+        out = []
+        for robots in range(1, 7):
+            for n in iterations:
+                scenario = f"{scene}robots={robots}"
+                out.append(({"robots": robots, "d": 6 * robots, "N": n}, plan("rrt_star", scenario, n),
+                            f"{name} {scenario} N={n}", "nncd_rrt_star", n / 2.5e4))
+        return out
+    return build
+
+
+# Our furnished cubicles (partitions, beams, desks) is more cluttered per
+# robot than OMPL.app's: with l >= 2 robots RRT* almost never extends there.
+# Its open rooms (furniture=0: walls and doorways only) are the regime the
+# paper describes ("robots ... can reach their target with little
+# robot-robot interaction"); the study runs both.
+rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", "cubicles:")
+rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", "cubicles:furniture=0,")
 
 
 def sprm_star_hypercube(mode):
@@ -199,6 +210,7 @@ def nn_backends(mode):
 EXPERIMENTS = [
     Experiment("mplb_grid3d", "Fig. 1, Fig. 3, Table 2", mplb_grid3d),
     Experiment("rrt_star_cubicles_d", "Fig. 4, Fig. 5, Table 3", rrt_star_cubicles_d),
+    Experiment("rrt_star_cubicles_open_d", "Fig. 4, Fig. 5, Table 3 (open rooms)", rrt_star_cubicles_open_d),
     # 3 runs per point in quick mode: R-NN at d = 20 reports ~n^2 / 4 pairs.
     Experiment("sprm_star_hypercube", "Fig. 6a, Fig. 6b", sprm_star_hypercube, {"quick": 3, "full": 50}),
     Experiment("lbt_rrt_polygons", "Fig. 7, Table 4", lbt_rrt_polygons),

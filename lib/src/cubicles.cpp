@@ -15,6 +15,10 @@
 //
 // Everything is a box (the box, libccd and FCL checkers all apply). The
 // straight line from start to goal runs through the first partition.
+//
+// furniture=0 keeps the walls and doorways only: six open rooms, closer to
+// OMPL.app's cubicles at the scale of its robot, where a tree planner's
+// extensions mostly succeed (the study runs RRT* against d on both).
 
 #include <stdexcept>
 #include <string>
@@ -107,11 +111,14 @@ Problem make_cubicles(const CubiclesParams& params) {
   scene.pose = PoseKind::kSpatial;
   scene.bounds = Eigen::AlignedBox3d(Vec3::Zero(), Vec3(kColumns * kWidth, kRows * kDepth, kHeight));
   add_walls(scene.obstacles);
-  for (int r = 0; r < kRows; ++r)
-    for (int c = 0; c < kColumns; ++c) add_section(scene.obstacles, Vec3(c * kWidth, r * kDepth, 0.0));
+  if (params.furniture)
+    for (int r = 0; r < kRows; ++r)
+      for (int c = 0; c < kColumns; ++c) add_section(scene.obstacles, Vec3(c * kWidth, r * kDepth, 0.0));
 
   Problem problem;
-  problem.name = "cubicles:robots=" + std::to_string(params.robots);
+  // The default (furnished) keeps its historical name, without the key.
+  problem.name = std::string("cubicles:") + (params.furniture ? "" : "furniture=0,") +
+                 "robots=" + std::to_string(params.robots);
   for (int i = 0; i < params.robots; ++i) {
     scene.robots.push_back(l_robot());
     // Sections row by row; start in the west bay upright, goal in the east

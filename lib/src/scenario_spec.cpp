@@ -131,10 +131,16 @@ const std::vector<Entry>& entries() {
            return make_random_polygons(q);
          }},
         {"cubicles",
-         "office floor of walls, partitions and desks; L-shaped robots (SE3^l), each crossing its own section",
-         {{"robots", Kind::kInt, int_range(1, CubiclesParams::kMaxRobots), std::to_string(c.robots)}},
+         "office floor of walls, partitions and desks (furniture=0: walls and doorways only); L-shaped robots "
+         "(SE3^l), each crossing its own section",
+         {{"furniture", Kind::kInt, int_range(0, 1), c.furniture ? "1" : "0"},
+          {"robots", Kind::kInt, int_range(1, CubiclesParams::kMaxRobots), std::to_string(c.robots)}},
          [](const Values& v) {
            CubiclesParams q;
+           const int furniture = v.get_int("furniture", q.furniture ? 1 : 0);
+           if (furniture != 0 && furniture != 1)
+             throw InputError("cubicles: furniture=" + std::to_string(furniture) + " is out of range; accepted: 0..1");
+           q.furniture = furniture == 1;
            q.robots = v.get_int("robots", q.robots);
            return make_cubicles(q);
          }},
