@@ -540,8 +540,9 @@ def section_rrt_d(study, figures, exp, anchor, suffix, scene):
         sizes = ", ".join(f"{fmt_int(mean_vertices(p))} at d = {p.point['d']}" for p in ok)
         stuck = mean_vertices(ok[-1]) < 0.01 * big
         why_tree = (f"Why: the tree's size after {fmt(big)} iterations (mean vertices: {sizes}). "
-                    + ("At the largest d RRT* almost never extends (every robot's steer must be free at once, "
-                       "and this scene is more cluttered per robot than OMPL.app's), so each NN query searches a "
+                    + ("At the largest d RRT* almost never extends (a step moves every robot at once, each "
+                       "towards a random place anywhere on the floor, and every robot's motion must be free; the "
+                       "chance of that falls geometrically with l), so each NN query searches a "
                        "tiny tree and stays cheap while every iteration still pays a CD call, which keeps chi low "
                        "there. " if stuck else
                        "The tree grows at every d, so NN queries search a real tree. "))
