@@ -235,9 +235,9 @@ struct FieldKey {
   int cells;
   double cap;
 
-  bool operator==(const FieldKey& o) const {
-    return cells == o.cells && cap == o.cap && region.min() == o.region.min() && region.max() == o.region.max() &&
-           world.vertices == o.world.vertices && world.triangles == o.world.triangles;
+  bool is(const TriangleMesh& w, const Eigen::AlignedBox3d& r, int c, double k) const {
+    return cells == c && cap == k && region.min() == r.min() && region.max() == r.max() &&
+           world.vertices == w.vertices && world.triangles == w.triangles;
   }
 };
 
@@ -250,15 +250,14 @@ std::shared_ptr<const ClearanceField> shared_clearance_field(const TriangleMesh&
   constexpr std::size_t kKept = 4;
   static std::mutex mutex;
   static std::list<std::pair<FieldKey, std::shared_ptr<const ClearanceField>>> recent;  // most recent first
-  FieldKey key{world, region, cells, cap};
   std::lock_guard<std::mutex> lock(mutex);
   for (auto it = recent.begin(); it != recent.end(); ++it)
-    if (it->first == key) {
+    if (it->first.is(world, region, cells, cap)) {
       recent.splice(recent.begin(), recent, it);
       return recent.front().second;
     }
   auto field = std::make_shared<const ClearanceField>(world, region, cells, cap);
-  recent.emplace_front(std::move(key), field);
+  recent.emplace_front(FieldKey{world, region, cells, cap}, field);
   if (recent.size() > kKept) recent.pop_back();
   return field;
 }

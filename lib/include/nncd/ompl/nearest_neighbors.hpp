@@ -159,6 +159,17 @@ std::function<const ompl::base::State*(const T&)> ompl_state_of(const OmplNnCont
     return {};
 }
 
+/// The space's distance between the states of two T, as an OMPL distance
+/// function; empty without a space or a way to get a T's state.
+template <class T>
+typename ompl::NearestNeighbors<T>::DistanceFunction ompl_space_distance(
+    const ompl::base::SpaceInformationPtr& si, std::function<const ompl::base::State*(const T&)> state_of) {
+  if (!si || !state_of) return {};
+  return [si = si.get(), state_of = std::move(state_of)](const T& a, const T& b) {
+    return si->distance(state_of(a), state_of(b));
+  };
+}
+
 template <class T>
 class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
   using Base = ompl::NearestNeighbors<T>;
@@ -216,10 +227,9 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
     elements_.clear();
     alive_.clear();
     ids_.clear();
-    live_ = 0;
   }
 
-  std::size_t size() const override { return fallback_ ? fallback_->size() : live_; }
+  std::size_t size() const override { return fallback_ ? fallback_->size() : ids_.size(); }
 
   void add(const T& element) override {
     if (fallback_) return fallback_->add(element);
@@ -241,8 +251,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
     ids_.erase(it);
     index_->remove(id);
     alive_[id] = false;
-    --live_;
-    if (elements_.size() > 1024 && elements_.size() > 2 * live_) compact();
+    if (elements_.size() > 1024 && elements_.size() > 2 * ids_.size()) compact();
     return true;
   }
 
@@ -256,7 +265,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
   void nearestK(const T& query, std::size_t k, std::vector<T>& out) const override {
     if (fallback_) return fallback_->nearestK(query, k, out);
     out.clear();
-    if (k == 0 || live_ == 0) return;
+    if (k == 0 || ids_.empty()) return;
     index_->nearest_k(values(query), k, found_);
     to_elements(out);
   }
@@ -264,7 +273,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
   void nearestR(const T& query, double radius, std::vector<T>& out) const override {
     if (fallback_) return fallback_->nearestR(query, radius, out);
     out.clear();
-    if (radius < 0.0 || live_ == 0) return;
+    if (radius < 0.0 || ids_.empty()) return;
     index_->within(values(query), radius, found_);
     to_elements(out);
   }
@@ -301,10 +310,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
 
   void set_fallback_distance() {
     typename Base::DistanceFunction distance = Base::distFun_;
-    if (!distance && si_ && state_of_)
-      distance = [si = si_.get(), state_of = state_of_](const T& a, const T& b) {
-        return si->distance(state_of(a), state_of(b));
-      };
+    if (!distance) distance = ompl_space_distance<T>(si_, state_of_);
     if (!distance) return;  // queries before the planner sets one fail as OMPL's would
     fallback_->setDistanceFunction([this, distance](const T& a, const T& b) {
       ++fallback_evals_;
@@ -314,7 +320,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
 
   // The planner's distance must be the space's, which nncd's reproduces.
   void verify(const T& element) {
-    if (verified_ >= kVerifiedPairs || !Base::distFun_ || live_ == 0) return;
+    if (verified_ >= kVerifiedPairs || !Base::distFun_ || ids_.empty()) return;
     ++verified_;
     const T& other = elements_[first_alive()];
     const double planner = Base::distFun_(element, other);
@@ -341,7 +347,6 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
     elements_.push_back(element);
     alive_.push_back(true);
     ids_.emplace(element, id);
-    ++live_;
     return id;
   }
 
@@ -371,7 +376,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
     list(live);
     clear();
     for (const T& e : live) store(e);
-    std::vector<Id> ids(live_);
+    std::vector<Id> ids(ids_.size());
     for (Id id = 0; id < ids.size(); ++id) ids[id] = id;
     index_->build(ids);
   }
@@ -384,8 +389,7 @@ class OmplNearestNeighbors final : public ompl::NearestNeighbors<T> {
   std::unique_ptr<NearestNeighbors> index_;
   std::vector<T> elements_;             // by id
   std::vector<bool> alive_;             // by id
-  std::unordered_multimap<T, Id> ids_;  // live elements
-  std::size_t live_ = 0;
+  std::unordered_multimap<T, Id> ids_;  // the live elements (size() of them)
   int verified_ = 0;
   mutable std::vector<double> query_;
   mutable std::vector<ompl::base::StateSpace::ValueLocation> locations_;

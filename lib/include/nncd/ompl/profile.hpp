@@ -77,6 +77,7 @@
 
 #include "nncd/ompl/nearest_neighbors.hpp"
 #include "nncd/profile/profiler.hpp"
+#include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_motion.hpp"
 
 namespace nncd {
@@ -128,17 +129,8 @@ class OmplTimedValidityChecker final : public ompl::base::StateValidityChecker, 
   template <class F>
   bool timed(F&& check) const {
     ++calls_;
-    if (!profiler_.enabled()) {  // counts only, no clock (Profiler's rule)
-      profiler_.add(Primitive::kCd, 0.0, 1);
-      if (in_lp_) profiler_.add(Primitive::kCdInLp, 0.0, 1);
-      return check();
-    }
-    const auto t0 = Profiler::Clock::now();
-    const bool ok = check();
-    const double s = profiler_.net_seconds(t0, Profiler::Clock::now());
-    profiler_.add(Primitive::kCd, s, 1);
-    if (in_lp_) profiler_.add(Primitive::kCdInLp, s, 1);
-    return ok;
+    // Disabled, counts only, no clock (Profiler's rule).
+    return record_cd_call(profiler_, in_lp_, profiler_.enabled(), std::forward<F>(check));
   }
 
   ompl::base::StateValidityCheckerPtr inner_;
@@ -225,10 +217,7 @@ class OmplProfileScope {
   /// The space's distance between the states of two T (empty if unknown).
   template <class T>
   typename ompl::NearestNeighbors<T>::DistanceFunction space_distance() const {
-    const auto state_of = ompl_state_of<T>(&context_);
-    if (!context_.si || !state_of) return {};
-    return
-        [si = context_.si.get(), state_of](const T& a, const T& b) { return si->distance(state_of(a), state_of(b)); };
+    return ompl_space_distance<T>(context_.si, ompl_state_of<T>(&context_));
   }
 
  private:

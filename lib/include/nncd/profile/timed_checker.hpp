@@ -54,6 +54,26 @@ namespace nncd {
 
 enum class CdTiming { kAuto, kCallByCall, kBatch };
 
+
+/// One CD call by the accounting rule every CD wrapper shares (this file's
+/// TimedChecker, nncd/ompl's validity checker): counted in kCd, and in
+/// kCdInLp while in_lp; with `timed`, one clock pair around the check, the
+/// calibrated overhead off, the same seconds to both.
+template <class F>
+bool record_cd_call(Profiler& profiler, bool in_lp, bool timed, F&& check) {
+  if (!timed) {
+    profiler.add(Primitive::kCd, 0.0, 1);
+    if (in_lp) profiler.add(Primitive::kCdInLp, 0.0, 1);
+    return check();
+  }
+  const auto t0 = Profiler::Clock::now();
+  const bool ok = check();
+  const double s = profiler.net_seconds(t0, Profiler::Clock::now());
+  profiler.add(Primitive::kCd, s, 1);
+  if (in_lp) profiler.add(Primitive::kCdInLp, s, 1);
+  return ok;
+}
+
 class TimedChecker final : public Checker {
  public:
   static constexpr double kBatchFactor = 25.0;      // batch below 25 x clock overhead
@@ -75,19 +95,8 @@ class TimedChecker final : public Checker {
     ++calls_;
     ++stats_.calls;
     calls_in_lp_ += in_lp_;
-    bool ok;
-    if (timed_each_) {
-      const auto t0 = Profiler::Clock::now();
-      ok = inner_.valid(state);
-      const double s = profiler_.net_seconds(t0, Profiler::Clock::now());
-      profiler_.add(Primitive::kCd, s, 1);
-      if (in_lp_) profiler_.add(Primitive::kCdInLp, s, 1);
-    } else {
-      profiler_.add(Primitive::kCd, 0.0, 1);
-      if (in_lp_) profiler_.add(Primitive::kCdInLp, 0.0, 1);
-      if (batch_ && calls_ == next_keep_) keep(state);
-      ok = inner_.valid(state);
-    }
+    if (!timed_each_ && batch_ && calls_ == next_keep_) keep(state);
+    const bool ok = record_cd_call(profiler_, in_lp_, timed_each_, [&] { return inner_.valid(state); });
     stats_.invalid += !ok;
     return ok;
   }
