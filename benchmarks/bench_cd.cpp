@@ -10,11 +10,16 @@
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
 // uniform samples of the problem's space (fixed seed), cycled; motions go
 // from a valid sample a twentieth of the space's extent towards another sample.
+//   CDSetup/<scenario spec>/<checker>           problem load (meshes through
+//                                                 assimp) to the first answer
 // Counters (machine independent, from the pool, untimed):
 //   valid        fraction of the pool that is valid
 //   narrow_phase exact geometric tests per check
 //   cleared      bodies cleared of the world without one, per check
 //   proven_contact  contacts proven without one, per check
+//   sphere_rejects, box_tests, triangle_tests  per check (nncd's fcl): node
+//                pairs set apart by their spheres, FCL box tests, FCL
+//                triangle tests
 //   mismatches   poses of the pool on which the checker and the peer disagree
 //   n_cd_in_lp   CD calls per motion (LP)
 
@@ -23,10 +28,11 @@
 #include <map>
 #include <memory>
 
+#include "bench_problems.hpp"
+#include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/scenario/problem_space.hpp"
-#include "bench_problems.hpp"
 #include "peers/omplapp_fcl.hpp"
 
 namespace nncd::bench {
@@ -37,13 +43,31 @@ constexpr int kMotionPool = 256;
 constexpr std::uint64_t kSeed = 20161;
 
 const std::vector<std::string> kScenarios = {
-    "hypercube:d=2,mu=0.25",         "hypercube:d=8,mu=0.25",         "hypercube:d=32,mu=0.25",
-    "grid3d:cells=2",                "grid3d:cells=3",                "grid3d:cells=4",
-    "grid3d:cells=6",                "random_polygons:polygons=5",    "random_polygons:polygons=10",
-    "random_polygons:polygons=20",   "random_polygons:polygons=40",   "cubicles:robots=1",
-    "cubicles:robots=2",             "cubicles:robots=4",             "cubicles:robots=6",
-    // OMPL.app-format problems of data/problems, loaded through assimp.
-    "cfg:wall_hole",                 "cfg:l_slot",                    "cfg:maze_planar",
+    "hypercube:d=2,mu=0.25",
+    "hypercube:d=8,mu=0.25",
+    "hypercube:d=32,mu=0.25",
+    "grid3d:cells=2",
+    "grid3d:cells=3",
+    "grid3d:cells=4",
+    "grid3d:cells=6",
+    "random_polygons:polygons=5",
+    "random_polygons:polygons=10",
+    "random_polygons:polygons=20",
+    "random_polygons:polygons=40",
+    "cubicles:robots=1",
+    "cubicles:robots=2",
+    "cubicles:robots=4",
+    "cubicles:robots=6",
+    // OMPL.app-format problems of data/problems, loaded through assimp; the
+    // last four have the character of OMPL.app's own 3D problems (large and
+    // many-part meshes, narrow passages; data/README.md).
+    "cfg:wall_hole",
+    "cfg:l_slot",
+    "cfg:maze_planar",
+    "cfg:puzzle",
+    "cfg:apartment",
+    "cfg:spiral",
+    "cfg:bug_trap",
 };
 
 // A scenario with its pose pool, built once per run.
@@ -150,6 +174,9 @@ void run_cd(benchmark::State& state, const std::string& spec, const std::string&
   state.counters["narrow_phase"] = double(checker.stats().narrow_phase) / kPosePool;
   state.counters["cleared"] = double(checker.stats().certified_free) / kPosePool;
   state.counters["proven_contact"] = double(checker.stats().certified_contact) / kPosePool;
+  state.counters["sphere_rejects"] = double(checker.stats().sphere_rejects) / kPosePool;
+  state.counters["box_tests"] = double(checker.stats().box_tests) / kPosePool;
+  state.counters["triangle_tests"] = double(checker.stats().triangle_tests) / kPosePool;
   state.counters["mismatches"] = mismatches;
   state.counters["n_cd"] = 1;
 }
@@ -174,6 +201,20 @@ void run_lp(benchmark::State& state, const std::string& spec, const std::string&
   });
 }
 
+// Load to first answer, nothing reused: the problem is read again and the
+// process-wide field cache emptied, so every iteration builds everything.
+void run_setup(benchmark::State& state, const std::string& spec, const std::string& name) {
+  const Workload& w = workload(spec);
+  for (auto _ : state) {
+    clear_shared_clearance_fields();
+    const Problem problem = load_problem(spec);
+    std::unique_ptr<Checker> checker = make_bench_checker(problem, name);
+    benchmark::DoNotOptimize(checker->valid(w.poses.data()));
+  }
+  clear_shared_clearance_fields();
+  state.counters["m"] = double(w.problem.triangle_count());
+}
+
 template <class F>
 void add(const std::string& name, F body) {
   add_guarded(name, std::move(body))->Unit(benchmark::kMicrosecond);
@@ -191,8 +232,13 @@ const bool registered = [] {
     const std::string canonical = spec.rfind("cfg:", 0) == 0 ? spec : problem.name;
     const std::string m = std::to_string(problem.triangle_count());
     for (const std::string& checker : checkers_for(problem))
-      add("CD/" + canonical + "/" + checker + "/m:" + m,
-          [=](benchmark::State& s) { run_cd(s, canonical, checker); });
+      add("CD/" + canonical + "/" + checker + "/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, checker); });
+    if (!problem.hypercube)
+      for (const std::string checker : {"fcl", "omplapp_fcl"})
+        add_guarded("CDSetup/" + canonical + "/" + checker,
+                    [=](benchmark::State& s) { run_setup(s, canonical, checker); })
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(3);
     for (const std::string& checker : checkers_for(problem)) {
       if (checker != "fcl" && checker != "omplapp_fcl" && checker != "hypercube") continue;
       for (int r : {2, 5, 10, 20, 50})

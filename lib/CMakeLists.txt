@@ -38,7 +38,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 add_library(nncd_collision STATIC
   src/mesh.cpp src/geometry.cpp src/scene.cpp
-  src/clearance_field.cpp src/sphere_tree.cpp src/fcl_checker.cpp
+  src/clearance_field.cpp src/sphere_tree.cpp src/obb_collider.cpp src/fcl_checker.cpp
   src/ccd_checker.cpp src/box_checker.cpp src/hypercube_checker.cpp src/checker.cpp)
 target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl ccd)
 nncd_target_defaults(nncd_collision)
@@ -71,13 +71,13 @@ add_library(nncd_profile STATIC src/profiler.cpp)
 target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision)
 nncd_target_defaults(nncd_profile)
 
-# nncd::ompl: nncd's NN backends and profiler inside OMPL's planners
-# (header-only; only when OMPL is found, as it is in CI).
+# nncd::ompl: nncd's NN backends, profiler and collision checkers inside
+# OMPL's planners (header-only; only when OMPL is found, as it is in CI).
 nncd_find_ompl()
 set(NNCD_OPTIONAL_LIBRARIES)
 if(NNCD_HAVE_OMPL)
   add_library(nncd_ompl INTERFACE)
-  target_link_libraries(nncd_ompl INTERFACE nncd_nn_factory nncd_profile nncd_ompl_imported)
+  target_link_libraries(nncd_ompl INTERFACE nncd_nn_factory nncd_profile nncd_scenario nncd_ompl_imported)
   nncd_target_defaults(nncd_ompl)
   list(APPEND NNCD_OPTIONAL_LIBRARIES nncd_ompl)
   # The installed nncdConfig.cmake wraps OMPL the same way (see it).

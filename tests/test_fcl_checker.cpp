@@ -5,12 +5,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 
+#include "alloc_counter.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
-#include "alloc_counter.hpp"
 #include "peers/omplapp_fcl.hpp"
 #include "scene_fixtures.hpp"
 
@@ -186,6 +187,94 @@ TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
     EXPECT_EQ(checker.stats().out_of_bounds, peer.stats().out_of_bounds);
     EXPECT_GT(checker.stats().out_of_bounds, 0u);
     EXPECT_EQ(checker.stats().invalid, static_cast<std::uint64_t>(3000 - valid));
+  }
+}
+
+// A robot of many separate pieces (as CAD exports are: 60 small blobs and
+// boxes along a hook) in a world of a few thousand triangles, the case where
+// per-part clearance tests cost more than they save.
+Scene many_part_scene(std::uint64_t seed) {
+  Rng rng(seed);
+  Scene scene = test::spatial_scene(0, 60, seed);
+  Geometry robot;
+  for (int i = 0; i < 60; ++i) {
+    const double a = 0.1 * i;
+    const Vec3 c(1.5 * std::cos(a), 1.5 * std::sin(a), 0.05 * i);
+    if (i % 2 == 0) {
+      robot.add_mesh(test::blob_mesh(rng, 0.15, 4), Eigen::Isometry3d(Eigen::Translation3d(c)));
+    } else {
+      robot.add_box(c - Vec3::Constant(0.1), c + Vec3::Constant(0.1));
+    }
+  }
+  scene.robots.push_back(std::move(robot));
+  return scene;
+}
+
+// Poses of a random walk: consecutive states are close, as a planner's
+// checks along a motion or around a tree vertex are.
+std::vector<double> random_walk(const Scene& scene, int count, std::uint64_t seed, double step) {
+  Rng rng(seed);
+  std::vector<double> states = test::random_poses(scene, 1, seed, 0.0);
+  const int n = scene.state_size();
+  states.resize(static_cast<std::size_t>(count) * n);
+  for (int c = 1; c < count; ++c) {
+    double* s = states.data() + static_cast<std::size_t>(c) * n;
+    const double* prev = s - n;
+    for (int a = 0; a < 3; ++a)
+      s[a] = std::clamp(prev[a] + rng.uniform(-step, step), scene.bounds.min()[a], scene.bounds.max()[a]);
+    Eigen::Quaterniond q(prev[6], prev[3], prev[4], prev[5]);
+    q = q * Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(-step, step),
+                                                 Vec3(rng.normal(), rng.normal(), rng.normal()).normalized()));
+    q.normalize();
+    s[3] = q.x(), s[4] = q.y(), s[5] = q.z(), s[6] = q.w();
+  }
+  return states;
+}
+
+TEST(FclChecker, ManyPartRobotsAndCoherentSequencesAnswerAsFcl) {
+  const Scene scene = many_part_scene(61);
+  ASSERT_GT(scene.obstacles.mesh.triangle_count(), 1000u);
+  peers::OmplAppFclChecker peer(scene);
+  FclChecker checker(scene);
+  for (const auto& poses : {test::random_poses(scene, 2000, 62), random_walk(scene, 3000, 63, 0.05)}) {
+    int valid = 0;
+    for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) {
+      const bool expected = peer.valid(&poses[i]);
+      ASSERT_EQ(checker.valid(&poses[i]), expected) << "pose " << i / scene.state_size();
+      valid += expected;
+    }
+    const int count = static_cast<int>(poses.size() / scene.state_size());
+    EXPECT_GT(valid, count / 50);
+    EXPECT_LT(valid, count - count / 50);
+  }
+  // The traversal ran FCL's tests, and fewer box tests than FCL would (some
+  // pairs are set apart by their spheres, and a persisting contact is found
+  // by its witness first).
+  EXPECT_GT(checker.stats().box_tests, 0u);
+  EXPECT_GT(checker.stats().triangle_tests, 0u);
+  EXPECT_GT(checker.stats().sphere_rejects, 0u);
+}
+
+// The clearance test is skipped where it keeps failing to decide and kept
+// where it decides: a robot in a dense world mostly near obstacles, against
+// one in a nearly empty world. Answers are FCL's either way.
+TEST(FclChecker, ClearanceTestIsSkippedWhereItDoesNotPay) {
+  const Scene sparse = test::spatial_scene(1, 3, 71);
+  const Scene dense = many_part_scene(72);
+  for (const Scene* scene : {&sparse, &dense}) {
+    peers::OmplAppFclChecker peer(*scene);
+    FclChecker checker(*scene);
+    const std::vector<double> poses = random_walk(*scene, 6000, 73, 0.02);
+    for (std::size_t i = 0; i < poses.size(); i += scene->state_size())
+      ASSERT_EQ(checker.valid(&poses[i]), peer.valid(&poses[i]));
+    const CheckStats& st = checker.stats();
+    const double decided = double(st.certified_free + st.certified_contact) / double(st.calls - st.out_of_bounds);
+    if (scene == &sparse) {
+      EXPECT_GT(decided, 0.5);  // far from everything: the field answers most checks
+    } else {
+      EXPECT_LT(decided, 0.3);
+      EXPECT_GT(st.narrow_phase, st.calls / 2);
+    }
   }
 }
 

@@ -26,12 +26,13 @@ from collections import defaultdict
 
 # Where the variant stands in a family name: Area/Variant/... by default,
 # Area/<scenario>/<checker>/... for CD and LP.
-VARIANT_FIELD = {"CD": 2, "LP": 2}
+VARIANT_FIELD = {"CD": 2, "LP": 2, "CDSetup": 2}
 
 
 def load(path, counter_names=()):
     runs = json.load(open(path))["benchmarks"]
     times = defaultdict(list)
+    by_rep = defaultdict(dict)  # name -> repetition index -> time
     counters = defaultdict(lambda: defaultdict(list))
     units = {}
     for b in runs:
@@ -39,6 +40,7 @@ def load(path, counter_names=()):
             continue
         name = b.get("run_name", b["name"])
         times[name].append(b["real_time"])
+        by_rep[name][b.get("repetition_index", len(by_rep[name]))] = b["real_time"]
         units[name] = b.get("time_unit", "ns")
         for c in counter_names:
             if c in b:
@@ -46,7 +48,19 @@ def load(path, counter_names=()):
     scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
     medians = {n: statistics.median(t) * scale[units[n]] for n, t in times.items()}
     counter_medians = {n: {c: statistics.median(v) for c, v in cs.items()} for n, cs in counters.items()}
-    return medians, {n: len(t) for n, t in times.items()}, counter_medians
+    reps = {n: {i: t * scale[units[n]] for i, t in r.items()} for n, r in by_rep.items()}
+    return medians, reps, counter_medians
+
+
+def spread(variant_reps, peer_reps):
+    """The speed-up of each repetition against the peer's repetition of the
+    same index (with --benchmark_enable_random_interleaving, the two ran at
+    about the same moment): (min, max), or None without common indices."""
+    common = sorted(set(variant_reps) & set(peer_reps))
+    if not common:
+        return None
+    ratios = [peer_reps[i] / variant_reps[i] for i in common]
+    return min(ratios), max(ratios)
 
 
 def main():
@@ -75,13 +89,13 @@ def main():
     for (area, rest), variants in sorted(groups.items()):
         if args.peer not in variants:
             continue
-        peer_t, _, peer_c = variants[args.peer]
+        peer_t, peer_r, peer_c = variants[args.peer]
         group = []
         for variant, (t, n, c) in sorted(variants.items()):
             if variant == args.peer or (wanted and variant not in wanted) or (best and variant not in best):
                 continue
             shown = [(c.get(name), peer_c.get(name)) for name in counter_names]
-            group.append((area, rest, variant, t, peer_t, peer_t / t, n, shown))
+            group.append((area, rest, variant, t, peer_t, peer_t / t, n, shown, spread(n, peer_r)))
         if best and group:
             group = [min(group, key=lambda row: row[3])]
         rows.extend(group)
@@ -89,15 +103,26 @@ def main():
         sys.exit(f"no group has both the peer {args.peer!r} and another variant")
     if args.markdown:
         extra = "".join(f" {c} | {c} ({args.peer}) |" for c in counter_names)
-        print(f"| benchmark | variant | time | {args.peer} | speed-up | reps |{extra}")
-        print("|---|---|---|---|---|---|" + "---|---|" * len(counter_names))
-        for area, rest, variant, t, pt, ratio, n, shown in rows:
+        print(f"| benchmark | variant | time | {args.peer} | speed-up | per-rep range | reps |{extra}")
+        print("|---|---|---|---|---|---|---|" + "---|---|" * len(counter_names))
+        for area, rest, variant, t, pt, ratio, n, shown, sp in rows:
             cells = "".join(f" {num(v)} | {num(p)} |" for v, p in shown)
-            print(f"| {area}/{rest} | {variant} | {fmt(t)} | {fmt(pt)} | {ratio:.2f}x | {n} |{cells}")
+            print(f"| {area}/{rest} | {variant} | {fmt(t)} | {fmt(pt)} | {ratio:.2f}x | {span(sp)} | {len(n)} |{cells}")
     else:
-        for area, rest, variant, t, pt, ratio, n, shown in rows:
+        for area, rest, variant, t, pt, ratio, n, shown, sp in rows:
             cells = "".join(f"  {c} {num(v)} / {num(p)}" for c, (v, p) in zip(counter_names, shown))
-            print(f"{area}/{rest:32s} {variant:12s} {fmt(t):>10s}  {args.peer} {fmt(pt):>10s}  x{ratio:6.2f}  ({n} reps){cells}")
+            print(f"{area}/{rest:32s} {variant:12s} {fmt(t):>10s}  {args.peer} {fmt(pt):>10s}  x{ratio:6.2f} "
+                  f"[{span(sp)}]  ({len(n)} reps){cells}")
+
+
+def span(sp):
+    """A per-repetition range; '!' flags one whose repetitions disagree on
+    which side of 1 the ratio is, or spread over more than 25%."""
+    if sp is None:
+        return "-"
+    low, high = sp
+    flag = " !" if (low < 1.0 < high) or high > 1.25 * low else ""
+    return f"{low:.2f}-{high:.2f}x{flag}"
 
 
 def num(value):

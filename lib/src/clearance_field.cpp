@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <list>
 #include <limits>
+#include <list>
 #include <mutex>
 #include <numbers>
 #include <utility>
@@ -107,8 +107,8 @@ namespace {
 // irrational fraction of a cell, so that it meets no edge or vertex of the
 // mesh exactly; the nudge matters only within that distance of the surface,
 // where the field never answers a side).
-std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& origin, double spacing,
-                                      const int dims[3], bool& any_closed) {
+std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& origin, double spacing, const int dims[3],
+                                      bool& any_closed) {
   std::vector<int> component;
   const int components = mesh_components(world, component);
   std::vector<bool> closed(static_cast<std::size_t>(components));
@@ -169,10 +169,69 @@ std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& ori
   return inside;
 }
 
+// Squared distances, in cells, from every vertex to the nearest vertex
+// whose value is 0 (others kUnreached), in place: Felzenszwalb and
+// Huttenlocher's lower envelope of parabolas, one pass per axis.
+constexpr double kUnreached = 1e30;
+
+void distance_transform_1d(const double* f, double* out, int n, std::vector<int>& v, std::vector<double>& z) {
+  // Only reached vertices enter the envelope: every value it compares is
+  // then a sum of squared integers, exact in double, so the envelope, and
+  // with it the lower bound built on it, is exact.
+  v.resize(static_cast<std::size_t>(n));
+  z.resize(static_cast<std::size_t>(n) + 1);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (!(f[q] < kUnreached)) continue;
+    double s = -inf;
+    while (k >= 0) {
+      const int p = v[k];
+      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
+      if (s > z[k]) break;
+      --k;
+    }
+    if (k < 0) s = -inf;
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = inf;
+  }
+  if (k < 0) {
+    std::fill(out, out + n, kUnreached);
+    return;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double d = q - v[k];
+    out[q] = d * d + f[v[k]];
+  }
+}
+
+void squared_distance_transform(std::vector<double>& grid, const int dims[3]) {
+  const int longest = std::max({dims[0], dims[1], dims[2]});
+  std::vector<double> line(static_cast<std::size_t>(longest)), out(static_cast<std::size_t>(longest));
+  std::vector<int> v;
+  std::vector<double> z;
+  const std::size_t stride[3] = {1, static_cast<std::size_t>(dims[0]),
+                                 static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(dims[1])};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int j = 0; j < dims[a2]; ++j)
+      for (int i = 0; i < dims[a1]; ++i) {
+        const std::size_t base = static_cast<std::size_t>(i) * stride[a1] + static_cast<std::size_t>(j) * stride[a2];
+        const int n = dims[axis];
+        for (int q = 0; q < n; ++q) line[q] = grid[base + static_cast<std::size_t>(q) * stride[axis]];
+        distance_transform_1d(line.data(), out.data(), n, v, z);
+        for (int q = 0; q < n; ++q) grid[base + static_cast<std::size_t>(q) * stride[axis]] = out[q];
+      }
+  }
+}
+
 }  // namespace
 
-ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells,
-                               double cap) {
+ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells, double cap) {
   if (world.empty()) {
     empty_world_ = true;
     return;
@@ -186,15 +245,16 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
   origin_ = region.min();
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::ceil(size[a] * inv_spacing_)) + 1;
   const std::size_t total = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
-  std::vector<double> exact(total, cap);
-
-  // Each triangle updates the vertices within `cap` of its box: every
-  // distance below cap is found, by the triangle that attains it.
+  // Exact distances within a band of two cells about the surface: each
+  // triangle updates the vertices within `band` of its box, so every
+  // distance below `band` is found, by the triangle that attains it.
+  const double band = std::min(cap, 2.0 * spacing_);
+  std::vector<double> exact(total, band);
   for (const auto& t : world.triangles) {
     const Vec3 &a = world.vertices[t[0]], &b = world.vertices[t[1]], &c = world.vertices[t[2]];
     const Vec3 tlo = a.cwiseMin(b).cwiseMin(c), thi = a.cwiseMax(b).cwiseMax(c);
-    const Vec3 lo = tlo.array() - cap;
-    const Vec3 hi = thi.array() + cap;
+    const Vec3 lo = tlo.array() - band;
+    const Vec3 hi = thi.array() + band;
     int from[3], to[3];
     for (int k = 0; k < 3; ++k) {
       from[k] = std::max(0, static_cast<int>(std::floor((lo[k] - origin_[k]) * inv_spacing_)));
@@ -212,6 +272,19 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
           slot = std::min(slot, point_triangle_distance(g, a, b, c));
         }
   }
+  // Beyond the band, a lower bound from the seeds, the vertices within
+  // half a cell diagonal h of the surface: every surface point p has a
+  // seed b with |p - b| <= h (the nearest vertex of p's cell), so for any
+  // vertex v, d(v) = |v - p*| >= |v - b| - h >= (distance to the nearest
+  // seed) - h. One exact Euclidean distance transform gives the latter for
+  // every vertex in O(vertices), where exact distances up to a cap of many
+  // cells would cost O(triangles x cap^3) (seconds on a 40k-triangle world).
+  const double h = 0.5 * std::sqrt(3.0) * spacing_;
+  std::vector<double> seeds(total);
+  for (std::size_t i = 0; i < total; ++i) seeds[i] = exact[i] <= h ? 0.0 : kUnreached;
+  squared_distance_transform(seeds, dims_);
+  for (std::size_t i = 0; i < total; ++i)
+    if (!(exact[i] < band)) exact[i] = std::max(band, std::sqrt(seeds[i]) * spacing_ - h);
   const std::vector<bool> inside = inside_closed_parts(world, origin_, spacing_, dims_, has_solids_);
   values_.resize(total);
   unit_ = cap / 32767.0;
@@ -241,16 +314,32 @@ struct FieldKey {
   }
 };
 
+// A few entries: a process works on one or two worlds at a time (a test
+// binary walks through scenarios one after the other).
+struct FieldCache {
+  std::mutex mutex;
+  std::list<std::pair<FieldKey, std::shared_ptr<const ClearanceField>>> recent;  // most recent first
+};
+
+FieldCache& field_cache() {
+  static FieldCache cache;
+  return cache;
+}
+
 }  // namespace
+
+void clear_shared_clearance_fields() {
+  FieldCache& cache = field_cache();
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  cache.recent.clear();
+}
 
 std::shared_ptr<const ClearanceField> shared_clearance_field(const TriangleMesh& world,
                                                              const Eigen::AlignedBox3d& region, int cells, double cap) {
-  // A few entries: a process works on one or two worlds at a time (a test
-  // binary walks through scenarios one after the other).
   constexpr std::size_t kKept = 4;
-  static std::mutex mutex;
-  static std::list<std::pair<FieldKey, std::shared_ptr<const ClearanceField>>> recent;  // most recent first
-  std::lock_guard<std::mutex> lock(mutex);
+  FieldCache& cache = field_cache();
+  auto& recent = cache.recent;
+  std::lock_guard<std::mutex> lock(cache.mutex);
   for (auto it = recent.begin(); it != recent.end(); ++it)
     if (it->first.is(world, region, cells, cap)) {
       recent.splice(recent.begin(), recent, it);

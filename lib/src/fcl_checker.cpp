@@ -9,11 +9,12 @@
 
 #include <fcl/fcl.h>
 
-#include "aabb_tree.hpp"
 #include "check_order.hpp"
+#include "field_gate.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
+#include "obb_collider.hpp"
 
 namespace nncd {
 
@@ -24,54 +25,14 @@ namespace {
 // obstacle gives up on the clearance test quickly.
 constexpr int kSphereTreeDepth = 4;
 
-// The world is cut into chunks of at most this many triangles, each its own
-// BVH under an AABB tree: a robot meets FCL only for the chunks its box
-// overlaps, and a small BVH is entered and left quickly.
-constexpr std::size_t kChunkTriangles = 8;
+// Robots of more surface parts than this skip the per-part contact proofs.
+constexpr int kMaxSurfaceParts = 16;
 
 // Vertices per robot surface part probed for the crossing test.
 constexpr std::size_t kProbeVertices = 64;
 
 // The clearance field's budget: 1M vertices, 2 MB, a core's L2 cache here.
 constexpr double kFieldVertices = 1e6;
-
-// Splits the triangles in [begin, end) at the median of their centroids
-// along the longest side, until each part is small enough.
-void split_chunks(const TriangleMesh& mesh, std::vector<std::uint32_t>& tris, std::size_t begin, std::size_t end,
-                  std::vector<TriangleMesh>& out) {
-  auto centroid = [&](std::uint32_t t) {
-    const auto& v = mesh.triangles[t];
-    return (mesh.vertices[v[0]] + mesh.vertices[v[1]] + mesh.vertices[v[2]]) / 3.0;
-  };
-  if (end - begin <= kChunkTriangles) {
-    TriangleMesh chunk;
-    std::vector<std::uint32_t> remap(mesh.vertices.size(), UINT32_MAX);
-    for (std::size_t i = begin; i < end; ++i) {
-      std::array<std::uint32_t, 3> t{};
-      for (int k = 0; k < 3; ++k) {
-        std::uint32_t& slot = remap[mesh.triangles[tris[i]][k]];
-        if (slot == UINT32_MAX) {
-          slot = static_cast<std::uint32_t>(chunk.vertices.size());
-          chunk.vertices.push_back(mesh.vertices[mesh.triangles[tris[i]][k]]);
-        }
-        t[k] = slot;
-      }
-      chunk.triangles.push_back(t);
-    }
-    out.push_back(std::move(chunk));
-    return;
-  }
-  Eigen::AlignedBox3d box;
-  for (std::size_t i = begin; i < end; ++i) box.extend(centroid(tris[i]));
-  int axis = 0;
-  box.sizes().maxCoeff(&axis);
-  const std::size_t mid = begin + (end - begin) / 2;
-  std::nth_element(tris.begin() + static_cast<std::ptrdiff_t>(begin), tris.begin() + static_cast<std::ptrdiff_t>(mid),
-                   tris.begin() + static_cast<std::ptrdiff_t>(end),
-                   [&](std::uint32_t a, std::uint32_t b) { return centroid(a)[axis] < centroid(b)[axis]; });
-  split_chunks(mesh, tris, begin, mid, out);
-  split_chunks(mesh, tris, mid, end, out);
-}
 
 template <class BV>
 std::unique_ptr<fcl::BVHModel<BV>> make_model(const TriangleMesh& mesh) {
@@ -134,6 +95,7 @@ class FclImpl final : public FclChecker::Impl {
   using Model = fcl::BVHModel<BV>;
   using CollisionNode = typename OrientedNodes<BV>::Collision;
   using DistanceNode = typename OrientedNodes<BV>::Distance;
+  static constexpr bool kOriented = std::is_same_v<BV, fcl::OBBRSSd> || std::is_same_v<BV, fcl::OBBd>;
 
   FclImpl(const Scene& scene, const CheckerOptions& options) : margin_(options.margin) {
     if (!(margin_ >= 0.0) || !std::isfinite(margin_)) throw InputError("fcl checker: margin must be >= 0");
@@ -153,27 +115,22 @@ class FclImpl final : public FclChecker::Impl {
       trees_.emplace_back(mesh, kSphereTreeDepth);
       reach = std::max(reach, mesh.radius_about(Vec3::Zero()));
     }
-    if (!scene.obstacles.mesh.empty()) {
-      const TriangleMesh& world = scene.obstacles.mesh;
-      std::vector<std::uint32_t> tris(world.triangles.size());
-      for (std::uint32_t i = 0; i < tris.size(); ++i) tris[i] = i;
-      std::vector<TriangleMesh> chunks;
-      split_chunks(world, tris, 0, tris.size(), chunks);
-      std::vector<detail::Aabb> boxes;
-      for (const TriangleMesh& chunk : chunks) {
-        chunks_.push_back(make_model<BV>(chunk));
-        boxes.push_back(detail::Aabb::from(chunk.bounding_box()));
+    if (!scene.obstacles.mesh.empty()) world_ = make_model<BV>(scene.obstacles.mesh);
+    if constexpr (kOriented) {
+      for (const auto& robot : robots_) robot_boxes_.push_back(hierarchy_of(*robot));
+      if (world_) {
+        world_boxes_ = hierarchy_of(*world_);
+        for (const auto& robot : robot_boxes_) world_colliders_.emplace_back(robot, world_boxes_);
       }
-      chunk_tree_.build(boxes);
-    }
-    for (const Geometry& robot : scene.robots) {
-      const Eigen::AlignedBox3d box = robot.mesh.bounding_box();
-      robot_centres_.push_back(box.center());
-      robot_halves_.push_back(0.5 * box.sizes());
+      pair_colliders_.resize(robots_.size());
+      for (std::size_t i = 0; i < robots_.size(); ++i)
+        for (std::size_t j = i + 1; j < robots_.size(); ++j)
+          pair_colliders_[i].emplace_back(robot_boxes_[i], robot_boxes_[j]);
     }
     poses_.resize(scene.robots.size());
+    gates_.resize(scene.robots.size());
 
-    if (options.clearance_field && !chunks_.empty()) {
+    if (options.clearance_field && world_) {
       // The grid covers every place a robot point can be; its cells are a
       // twelfth of the smallest robot (so a robot near an obstacle still has
       // spheres the field can clear), coarser only past kFieldVertices.
@@ -199,7 +156,9 @@ class FclImpl final : public FclChecker::Impl {
       }
       region.min().array() -= spacing;
       region.max().array() += spacing;
-      const double cap = std::min(reach + margin_, 6.0 * spacing) + 2.0 * spacing;
+      // Far bounds are cheap (clearance_field.hpp): cap at the robot's reach,
+      // so that one lookup can clear a whole robot.
+      const double cap = reach + margin_ + 2.0 * spacing;
       const int cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
       field_ = shared_clearance_field(scene.obstacles.mesh, region, cells, cap);
       use_field_ = true;
@@ -212,19 +171,25 @@ class FclImpl final : public FclChecker::Impl {
   bool valid(const double* state, CheckStats& stats) override {
     return detail::check_in_order(
         frame_, state, stats, [&](int r) { poses_[r] = frame_.robot_pose(state, r); },
-        [&](int r) { return !chunks_.empty() && hits_world(r, stats); },
+        [&](int r) { return world_ && hits_world(r, stats); },
         [&](int i, int j) {
           if (trees_apart(i, j)) return false;
           ++stats.narrow_phase;
-          return in_contact(*robots_[i], poses_[i], *robots_[j], poses_[j], 2.0 * margin_);
+          detail::TraversalCounts counts;
+          return in_contact(i, j, 2.0 * margin_, stats, counts);
         });
   }
 
  private:
   // Robot r against the world: the field's verdict when it has one, else
-  // FCL on the chunks near the robot.
+  // FCL's traversal.
   bool hits_world(int r, CheckStats& stats) {
-    const Verdict verdict = use_field_ ? against_field(r) : Verdict::kUnknown;
+    Verdict verdict = Verdict::kUnknown;
+    if (use_field_ && gates_[r].open()) {
+      std::uint64_t lookups = 0;
+      verdict = against_field(r, lookups);
+      gates_[r].tested(lookups, verdict != Verdict::kUnknown);
+    }
     if (verdict == Verdict::kFree) {
       ++stats.certified_free;
       return false;
@@ -233,20 +198,11 @@ class FclImpl final : public FclChecker::Impl {
       ++stats.certified_contact;
       return true;
     }
-    return touches_world(r, stats);
-  }
-  // FCL on the chunks of the world that robot r's box (grown by the
-  // margin) overlaps.
-  bool touches_world(int r, CheckStats& stats) {
-    const Eigen::Isometry3d& pose = poses_[r];
-    const Vec3 centre = pose * robot_centres_[r];
-    const Vec3 half = pose.linear().cwiseAbs() * robot_halves_[r];
-    detail::Aabb query = detail::Aabb::from(Eigen::AlignedBox3d(centre - half, centre + half));
-    query.inflate(margin_ + 1e-9 * (1.0 + centre.norm() + half.norm()));
-    return chunk_tree_.any_of_overlapping(query, [&](std::uint32_t c) {
-      ++stats.narrow_phase;
-      return in_contact(*robots_[r], pose, *chunks_[c], kIdentity, margin_);
-    });
+    ++stats.narrow_phase;
+    detail::TraversalCounts counts;
+    const bool touch = in_contact(r, -1, margin_, stats, counts);
+    gates_[r].traversed(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
+    return touch;
   }
 
   enum class Verdict { kFree, kContact, kUnknown };
@@ -259,16 +215,19 @@ class FclImpl final : public FclChecker::Impl {
   //    inside a closed part of the world and another wholly outside, or
   //    failing that a vertex surely inside and one surely outside: its
   //    surface then crosses the world's.
-  Verdict against_field(int r) const {
+  Verdict against_field(int r, std::uint64_t& lookups) const {
     const Eigen::Isometry3d& pose = poses_[r];
     // One lookup clears a robot far from everything.
     const SphereNode& root = trees_[r].root();
+    ++lookups;
     if (field_->lower_bound(pose * root.centre) > root.radius + margin_) return Verdict::kFree;
+    if (parts_[r].empty()) return clear_by_tree(trees_[r], pose, lookups);
     // Then the vertices: a handful of lookups proves most contacts.
     std::array<std::pair<bool, bool>, 64> sides{};  // (inside, outside) per part, for the first 64 parts
     for (std::size_t p = 0; p < parts_[r].size(); ++p) {
       bool inside = false, outside = false;
       for (const Vec3& v : parts_[r][p].vertices) {
+        ++lookups;
         const ClearanceField::Side side = field_->side(pose * v);
         inside = inside || side == ClearanceField::Side::kInside;
         outside = outside || side == ClearanceField::Side::kOutside;
@@ -287,6 +246,7 @@ class FclImpl final : public FclChecker::Impl {
       while (top > 0) {
         const SphereNode& node = tree.node(stack[--top]);
         const Vec3 centre = pose * node.centre;
+        ++lookups;
         const double bound = field_->lower_bound(centre);
         if (bound > node.radius && node.touches_surface) {
           const ClearanceField::Side side = field_->side(centre);
@@ -302,6 +262,22 @@ class FclImpl final : public FclChecker::Impl {
     return Verdict::kFree;
   }
 
+  // Free when every leaf-or-cleared sphere of `tree` clears the field;
+  // unknown at the first leaf that does not.
+  Verdict clear_by_tree(const SphereTree& tree, const Eigen::Isometry3d& pose, std::uint64_t& lookups) const {
+    std::array<std::uint32_t, 8 * kSphereTreeDepth + 2> stack;
+    std::size_t top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const SphereNode& node = tree.node(stack[--top]);
+      ++lookups;
+      if (field_->lower_bound(pose * node.centre) > node.radius + margin_) continue;
+      if (node.child_count == 0) return Verdict::kUnknown;
+      for (std::uint32_t c = 0; c < node.child_count; ++c) stack[top++] = node.first_child + c;
+    }
+    return Verdict::kFree;
+  }
+
   // A connected component of a robot's surface, for against_field().
   struct SurfacePart {
     SphereTree tree;
@@ -311,6 +287,10 @@ class FclImpl final : public FclChecker::Impl {
   static std::vector<SurfacePart> surface_parts(const TriangleMesh& mesh) {
     std::vector<int> component;
     const int count = mesh_components(mesh, component);
+    // A robot of many parts (a CAD export: hundreds of separate pieces) is
+    // cleared by its whole-body tree instead: per-part probes would cost
+    // more lookups than the traversal they may save.
+    if (count > kMaxSurfaceParts) return {};
     std::vector<TriangleMesh> meshes(static_cast<std::size_t>(count));
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       TriangleMesh& part = meshes[component[t]];
@@ -365,17 +345,31 @@ class FclImpl final : public FclChecker::Impl {
     return true;
   }
 
-  bool in_contact(const Model& a, const Eigen::Isometry3d& ta, const Model& b, const Eigen::Isometry3d& tb,
-                  double margin) {
-    result_.clear();
-    if constexpr (std::is_void_v<CollisionNode>) {
-      fcl::collide(&a, ta, &b, tb, request_, result_);
+  // Robot i against robot j (j >= 0) or against the world (j < 0): FCL's
+  // answer, and with margin > 0 FCL's distance against it.
+  bool in_contact(int i, int j, double margin, CheckStats& stats, detail::TraversalCounts& counts) {
+    const Model& a = *robots_[i];
+    const Model& b = j < 0 ? *world_ : *robots_[j];
+    const Eigen::Isometry3d& ta = poses_[i];
+    const Eigen::Isometry3d& tb = j < 0 ? kIdentity : poses_[j];
+    if constexpr (kOriented) {
+      detail::ObbCollider& collider = j < 0 ? world_colliders_[i] : pair_colliders_[i][j - i - 1];
+      const bool touch = collider.collide(ta, tb, counts);
+      stats.sphere_rejects += counts.sphere_rejects;
+      stats.box_tests += counts.box_tests;
+      stats.triangle_tests += counts.triangle_tests;
+      if (touch) return true;
     } else {
-      CollisionNode node;
-      fcl::detail::initialize(node, a, ta, b, tb, request_, result_);
-      fcl::detail::collide(&node);
+      result_.clear();
+      if constexpr (std::is_void_v<CollisionNode>) {
+        fcl::collide(&a, ta, &b, tb, request_, result_);
+      } else {
+        CollisionNode node;
+        fcl::detail::initialize(node, a, ta, b, tb, request_, result_);
+        fcl::detail::collide(&node);
+      }
+      if (result_.isCollision()) return true;
     }
-    if (result_.isCollision()) return true;
     if (margin <= 0.0) return false;
     if constexpr (!std::is_void_v<DistanceNode>) {
       distance_result_.clear();
@@ -387,17 +381,53 @@ class FclImpl final : public FclChecker::Impl {
     return false;
   }
 
+  // FCL's hierarchy as the collider reads it.
+  static detail::ObbHierarchy hierarchy_of(const Model& model) {
+    detail::ObbHierarchy out;
+    out.nodes.resize(static_cast<std::size_t>(model.getNumBVs()));
+    for (int i = 0; i < model.getNumBVs(); ++i) {
+      const fcl::BVNode<BV>& node = model.getBV(i);
+      const fcl::OBBd& box = obb_of(node.bv);
+      detail::ObbHierarchy::Node& n = out.nodes[static_cast<std::size_t>(i)];
+      n.axis = box.axis;
+      n.centre = box.To;
+      n.extent = box.extent;
+      n.size = box.size();
+      n.radius = box.extent.norm();
+      n.first_child = node.first_child;
+    }
+    out.triangles.resize(static_cast<std::size_t>(model.num_tris));
+    for (int t = 0; t < model.num_tris; ++t)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& v = model.vertices[model.tri_indices[t][k]];
+        out.triangles[static_cast<std::size_t>(t)][k] = v;
+        out.scale = std::max(out.scale, v.cwiseAbs().maxCoeff());
+      }
+    return out;
+  }
+  static const fcl::OBBd& obb_of(const fcl::OBBRSSd& bv) { return bv.obb; }
+  static const fcl::OBBd& obb_of(const fcl::OBBd& bv) { return bv; }
+  template <class Other>
+  static const fcl::OBBd& obb_of(const Other&) {
+    throw std::logic_error("fcl checker: no oriented box in this bounding volume");
+  }
+
   static inline const Eigen::Isometry3d kIdentity = Eigen::Isometry3d::Identity();
 
   Scene frame_;  // poses, bounds and robot count; no geometry
   std::vector<std::unique_ptr<Model>> robots_;
-  std::vector<std::unique_ptr<Model>> chunks_;  // the world, in pieces
-  detail::AabbTree chunk_tree_;
-  std::vector<Vec3> robot_centres_, robot_halves_;  // each robot's box in its frame
+  std::unique_ptr<Model> world_;  // null for an empty world
+  // The oriented-box bounding volumes (OBBRSS, OBB) run FCL's traversal
+  // through the collider (obb_collider.hpp); the others through FCL.
+  std::vector<detail::ObbHierarchy> robot_boxes_;
+  detail::ObbHierarchy world_boxes_;
+  std::vector<detail::ObbCollider> world_colliders_;              // per robot
+  std::vector<std::vector<detail::ObbCollider>> pair_colliders_;  // [i][j - i - 1]
   std::vector<SphereTree> trees_;
   std::vector<std::vector<SurfacePart>> parts_;  // per robot, per surface component
   std::shared_ptr<const ClearanceField> field_;  // shared by every checker of this world
   bool use_field_ = false;
+  std::vector<detail::FieldGate> gates_;  // per robot: whether its clearance test pays
   double margin_;
   std::vector<Eigen::Isometry3d> poses_;
   fcl::CollisionRequestd request_;
@@ -408,11 +438,16 @@ class FclImpl final : public FclChecker::Impl {
 
 std::unique_ptr<FclChecker::Impl> make_impl(const Scene& scene, const CheckerOptions& options) {
   switch (options.bv) {
-    case BvKind::kOBBRSS: return std::make_unique<FclImpl<fcl::OBBRSSd>>(scene, options);
-    case BvKind::kOBB: return std::make_unique<FclImpl<fcl::OBBd>>(scene, options);
-    case BvKind::kRSS: return std::make_unique<FclImpl<fcl::RSSd>>(scene, options);
-    case BvKind::kAABB: return std::make_unique<FclImpl<fcl::AABBd>>(scene, options);
-    case BvKind::kKIOS: return std::make_unique<FclImpl<fcl::kIOSd>>(scene, options);
+    case BvKind::kOBBRSS:
+      return std::make_unique<FclImpl<fcl::OBBRSSd>>(scene, options);
+    case BvKind::kOBB:
+      return std::make_unique<FclImpl<fcl::OBBd>>(scene, options);
+    case BvKind::kRSS:
+      return std::make_unique<FclImpl<fcl::RSSd>>(scene, options);
+    case BvKind::kAABB:
+      return std::make_unique<FclImpl<fcl::AABBd>>(scene, options);
+    case BvKind::kKIOS:
+      return std::make_unique<FclImpl<fcl::kIOSd>>(scene, options);
   }
   throw InputError("fcl checker: unknown bounding volume");
 }

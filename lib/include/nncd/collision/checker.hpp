@@ -14,12 +14,15 @@ namespace nncd {
 
 /// Counts of one checker since construction or reset_stats().
 struct CheckStats {
-  std::uint64_t calls = 0;           // valid() calls
-  std::uint64_t invalid = 0;         // ... that answered false
-  std::uint64_t out_of_bounds = 0;   // ... rejected by the bounds test alone
-  std::uint64_t narrow_phase = 0;    // exact geometric tests run (FCL, GJK, SAT, ...)
-  std::uint64_t certified_free = 0;  // bodies cleared without a narrow phase
+  std::uint64_t calls = 0;              // valid() calls
+  std::uint64_t invalid = 0;            // ... that answered false
+  std::uint64_t out_of_bounds = 0;      // ... rejected by the bounds test alone
+  std::uint64_t narrow_phase = 0;       // exact geometric tests run (FCL, GJK, SAT, ...)
+  std::uint64_t certified_free = 0;     // bodies cleared without a narrow phase
   std::uint64_t certified_contact = 0;  // contacts proven without a narrow phase
+  std::uint64_t sphere_rejects = 0;     // bounding-volume pairs set apart by their spheres alone (FCL)
+  std::uint64_t box_tests = 0;          // bounding-box pair tests inside the narrow phases (FCL)
+  std::uint64_t triangle_tests = 0;     // triangle pair tests inside the narrow phases (FCL)
 };
 
 /// The bounding volume of FCL's BVH models (FCL's BVHModel<BV>).

@@ -31,9 +31,13 @@ class ClearanceField {
   ClearanceField() = default;
 
   /// Samples `world` on a grid over `region` with about `cells` cells along
-  /// its longest side; distances are exact up to `cap` and recorded as `cap`
-  /// beyond it (still a lower bound). A world with no triangles is +infinity
-  /// away from everything, and everything is outside it.
+  /// its longest side. Distances are exact within two cells of the surface;
+  /// beyond, a lower bound at most half a cell diagonal below the distance
+  /// (from a distance transform), and `cap` beyond `cap`. Set-up is
+  /// O(triangles + vertices) with a small constant, whatever `cap`; memory
+  /// is 2 bytes a vertex (10 bytes a vertex while building). A world with
+  /// no triangles is +infinity away from everything, and everything is
+  /// outside it.
   ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells, double cap);
 
   /// A number <= the distance from `p` to the nearest triangle.
@@ -104,6 +108,10 @@ class ClearanceField {
 /// parameters; the most recent few fields are kept. Thread-safe.
 std::shared_ptr<const ClearanceField> shared_clearance_field(const TriangleMesh& world,
                                                              const Eigen::AlignedBox3d& region, int cells, double cap);
+
+/// Forgets every field shared_clearance_field() keeps (a set-up benchmark
+/// measures the build, not the lookup).
+void clear_shared_clearance_fields();
 
 /// Euclidean distance from `p` to the triangle (a, b, c) (closed, any shape,
 /// degenerate ones included).

@@ -1,0 +1,146 @@
+#include "obb_collider.hpp"
+
+#include <fcl/fcl.h>
+
+namespace nncd::detail {
+
+namespace {
+
+// Whether two oriented boxes are apart: the 15 separating axes of
+// Gottschalk et al. (OBBTree, 1996), with FCL's tolerance (each |B_ij|
+// grown by 1e-6, so that nearly parallel edges never separate falsely).
+// FCL's obbDisjoint() computes the whole relative rotation and translation
+// first; most pairs a traversal rejects fall on one of a's face axes, so
+// this computes a row of the rotation only when its axis is tested. The
+// axes tested are FCL's, and an axis separates here exactly when it does
+// there (up to the rounding of a 3-term dot product, which FCL's tolerance
+// dwarfs): the same pairs are rejected.
+inline bool boxes_disjoint(const Eigen::Matrix3d& ax, const Vec3& a, const Eigen::Matrix3d& bx, const Vec3& b,
+                           const Vec3& gap) {
+  constexpr double reps = 1e-6;
+  double B[3][3], Bf[3][3], T[3];
+  for (int i = 0; i < 3; ++i) {
+    const Vec3 axis = ax.col(i);
+    T[i] = axis.dot(gap);
+    double reach = a[i];
+    for (int j = 0; j < 3; ++j) {
+      B[i][j] = axis.dot(bx.col(j));
+      Bf[i][j] = std::abs(B[i][j]) + reps;
+      reach += Bf[i][j] * b[j];
+    }
+    if (std::abs(T[i]) > reach) return true;
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double s = B[0][j] * T[0] + B[1][j] * T[1] + B[2][j] * T[2];
+    if (std::abs(s) > b[j] + Bf[0][j] * a[0] + Bf[1][j] * a[1] + Bf[2][j] * a[2]) return true;
+  }
+  // Edge pairs A_i x B_j: with (i1, i2) the other two axes of a and (j1, j2)
+  // those of b, |T_i2 B_i1j - T_i1 B_i2j| > a_i1 Bf_i2j + a_i2 Bf_i1j +
+  // b_j1 Bf_ij2 + b_j2 Bf_ij1.
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double s = T[i2] * B[i1][j] - T[i1] * B[i2][j];
+      if (std::abs(s) > a[i1] * Bf[i2][j] + a[i2] * Bf[i1][j] + b[j1] * Bf[i][j2] + b[j2] * Bf[i][j1]) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
+    : a_(&a),
+      b_(&b),
+      node_stamp_(b.nodes.size(), 0),
+      triangle_stamp_(b.triangles.size(), 0),
+      nodes_(b.nodes.size()),
+      triangles_(b.triangles.size()) {
+  // Rounding in the sphere test is relative to the coordinates involved;
+  // the test only rejects pairs apart by more than this.
+  slack_ = 1e-9 * (1.0 + a.scale + b.scale);
+  stack_.reserve(256);
+}
+
+const ObbCollider::Mapped& ObbCollider::mapped_node(int i) {
+  Mapped& m = nodes_[i];
+  if (node_stamp_[i] != query_) {
+    node_stamp_[i] = query_;
+    const ObbHierarchy::Node& n = b_->nodes[i];
+    // fcl::overlap(R0, T0, b1, b2) computes R0 * b2.axis and
+    // R0 * b2.To + T0 for every pair; the same expressions, once.
+    m.axis.noalias() = r_ * n.axis;
+    m.centre = r_ * n.centre + t_;
+  }
+  return m;
+}
+
+const std::array<Vec3, 3>& ObbCollider::mapped_triangle(int t) {
+  std::array<Vec3, 3>& m = triangles_[t];
+  if (triangle_stamp_[t] != query_) {
+    triangle_stamp_[t] = query_;
+    // Intersect::intersect_Triangle(P, Q, R, T) maps Q by R * Q + T first.
+    for (int k = 0; k < 3; ++k) m[k] = r_ * b_->triangles[t][k] + t_;
+  }
+  return m;
+}
+
+bool ObbCollider::triangles_touch(int node_a, int node_b, TraversalCounts& counts) {
+  ++counts.triangle_tests;
+  const auto& p = a_->triangles[a_->nodes[node_a].triangle()];
+  const auto& q = mapped_triangle(b_->nodes[node_b].triangle());
+  return fcl::detail::Intersect<double>::intersect_Triangle(p[0], p[1], p[2], q[0], q[1], q[2]);
+}
+
+bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& tb, TraversalCounts& counts) {
+  // FCL's relativeTransform(tf1, tf2): b's frame into a's.
+  r_.noalias() = ta.linear().transpose() * tb.linear();
+  t_.noalias() = ta.linear().transpose() * (tb.translation() - ta.translation());
+  if (++query_ == 0) {  // the stamps wrapped: forget every mapping
+    std::fill(node_stamp_.begin(), node_stamp_.end(), 0);
+    std::fill(triangle_stamp_.begin(), triangle_stamp_.end(), 0);
+    query_ = 1;
+  }
+  if (witness_.first >= 0 && triangles_touch(witness_.first, witness_.second, counts)) return true;
+
+  const auto& na = a_->nodes;
+  stack_.clear();
+  stack_.emplace_back(0, 0);
+  while (!stack_.empty()) {
+    const auto [ia, ib] = stack_.back();
+    stack_.pop_back();
+    const ObbHierarchy::Node& x = na[ia];
+    const ObbHierarchy::Node& y = b_->nodes[ib];
+    const Mapped& my = mapped_node(ib);
+    const Vec3 gap = my.centre - x.centre;
+    const double reach = x.radius + y.radius + slack_;
+    if (gap.squaredNorm() > reach * reach) {
+      ++counts.sphere_rejects;
+      continue;
+    }
+    // FCL's BVTesting: its box test in a's box frame.
+    ++counts.box_tests;
+    if (boxes_disjoint(x.axis, x.extent, my.axis, y.extent, gap)) continue;
+    if (x.leaf() && y.leaf()) {
+      if (triangles_touch(ia, ib, counts)) {
+        witness_ = {ia, ib};
+        return true;
+      }
+      continue;
+    }
+    // FCL's firstOverSecond: split a when b is a leaf, or a is the larger.
+    // The left child is pushed last so that it is visited first, as FCL's
+    // recursion does.
+    if (y.leaf() || (!x.leaf() && x.size > y.size)) {
+      stack_.emplace_back(x.first_child + 1, ib);
+      stack_.emplace_back(x.first_child, ib);
+    } else {
+      stack_.emplace_back(ia, y.first_child + 1);
+      stack_.emplace_back(ia, y.first_child);
+    }
+  }
+  return false;
+}
+
+}  // namespace nncd::detail

@@ -1,0 +1,85 @@
+#pragma once
+// Private to nncd_collision: FCL's mesh-against-mesh collision traversal for
+// oriented boxes (the OBB half of OBBRSS, what OMPL.app builds), run over a
+// flat copy of FCL's own bounding-volume hierarchies, with FCL's own box test
+// (fcl::obbDisjoint) and triangle test (Intersect::intersect_Triangle).
+//
+// The pairs visited, their order, and every test's floating-point inputs are
+// those of fcl::collide(), so the answer is FCL's bit for bit; what differs is
+// the cost of getting there (docs/DESIGN.md, "Collision"):
+//  - no virtual call per node pair and no recursion (an explicit stack);
+//  - each node and triangle of the second model is mapped into the first
+//    model's frame once per query, not once per pair it meets (FCL maps it
+//    again for every pair: 36 multiplications per box test, 27 per triangle);
+//  - a bounding-sphere test before the box test: spheres apart by a margin
+//    mean boxes apart, and FCL's box test on such a pair (it is conservative)
+//    could at most lead to triangle tests that all fail;
+//  - the triangle pair that touched last is tried first (consecutive checks
+//    of a planner are close: a contact usually persists).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "nncd/collision/mesh.hpp"
+
+namespace nncd::detail {
+
+/// A bounding-volume hierarchy of oriented boxes, copied from an FCL BVHModel
+/// (fcl_checker.cpp builds it; node 0 is the root, as in FCL).
+struct ObbHierarchy {
+  struct Node {
+    Eigen::Matrix3d axis;  // columns: the box's axes, in the model frame
+    Vec3 centre;           // FCL's To
+    Vec3 extent;           // half sizes along the axes
+    double size = 0.0;     // FCL's OBB::size(): extent.squaredNorm(), the descent rule
+    double radius = 0.0;   // extent.norm(): the sphere about centre holding the box
+    int first_child = 0;   // FCL's encoding: >= 0 children first_child, first_child + 1; < 0 leaf of -(t + 1)
+    bool leaf() const { return first_child < 0; }
+    int triangle() const { return -(first_child + 1); }
+  };
+  std::vector<Node> nodes;
+  std::vector<std::array<Vec3, 3>> triangles;  // by FCL's primitive id, model frame
+  double scale = 1.0;                          // largest coordinate magnitude, for tolerances
+};
+
+/// Counts of one traversal, added to by collide().
+struct TraversalCounts {
+  std::uint64_t box_tests = 0;       // FCL box tests run
+  std::uint64_t sphere_rejects = 0;  // pairs set apart by their spheres alone
+  std::uint64_t triangle_tests = 0;  // FCL triangle tests run
+};
+
+/// Queries of model a against model b; holds the per-query caches of b.
+class ObbCollider {
+ public:
+  ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b);
+
+  /// Whether a at pose ta and b at pose tb touch, by FCL's rules.
+  bool collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& tb, TraversalCounts& counts);
+
+ private:
+  struct Mapped {  // a node of b in a's frame
+    Eigen::Matrix3d axis;
+    Vec3 centre;
+  };
+  const Mapped& mapped_node(int i);
+  const std::array<Vec3, 3>& mapped_triangle(int t);
+  bool triangles_touch(int node_a, int node_b, TraversalCounts& counts);
+
+  const ObbHierarchy* a_;
+  const ObbHierarchy* b_;
+  Eigen::Matrix3d r_;  // b's frame to a's: FCL's relativeTransform
+  Vec3 t_;
+  double slack_ = 0.0;  // absolute tolerance of the sphere test
+  std::uint32_t query_ = 0;
+  std::vector<std::uint32_t> node_stamp_, triangle_stamp_;  // query that mapped it
+  std::vector<Mapped> nodes_;
+  std::vector<std::array<Vec3, 3>> triangles_;
+  std::vector<std::pair<int, int>> stack_;
+  std::pair<int, int> witness_{-1, -1};  // leaf pair of the last contact
+};
+
+}  // namespace nncd::detail
