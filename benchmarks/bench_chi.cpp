@@ -10,7 +10,9 @@
 // OMPL peer. And OMPL against OMPL on nncd's backend: ompl_PRMstar_nncd /
 // ompl_PRMstar and ompl_RRTstar_nncd / ompl_RRTstar, the same planner, budget
 // and problem with its default GNAT swapped for nncd's kd_tree by
-// nncd::use_nncd_nearest_neighbors (issue 7; docs/PERFORMANCE.md). n is the number of samples (batch planners) or iterations
+// nncd::use_nncd_nearest_neighbors (docs/PERFORMANCE.md); on the mesh
+// problems, ompl_RRTstar_nncd_cd / ompl_RRTstar, the same with FCL swapped
+// for nncd's checker. n is the number of samples (batch planners) or iterations
 // (RRT*, LBT-RRT); sizes 1000 (in ci/test's bench-smoke) and 10000 (the
 // measured size, left out of the smoke by its /n:<d>0000 rule). Scenarios:
 // the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2) and grid3d
@@ -115,19 +117,23 @@ struct NncdPlanner {
   const char* name;
   F run;
 };
-const auto kNncdPlanners = std::make_tuple(
-    NncdPlanner{"sprm_star", [](auto&&... args) { return sprm_star(args...); }},
-    NncdPlanner{"lazy_sprm_star", [](auto&&... args) { return lazy_sprm_star(args...); }},
-    NncdPlanner{"rrt_star", [](auto&&... args) { return rrt_star(args...); }},
-    NncdPlanner{"lbt_rrt", [](auto&&... args) { return lbt_rrt(args...); }},
-    NncdPlanner{"fmt_star", [](auto&&... args) { return fmt_star(args...); }},
-    NncdPlanner{"mplb", [](auto&&... args) { return mplb(args...); }});
+const auto kNncdPlanners =
+    std::make_tuple(NncdPlanner{"sprm_star", [](auto&&... args) { return sprm_star(args...); }},
+                    NncdPlanner{"lazy_sprm_star", [](auto&&... args) { return lazy_sprm_star(args...); }},
+                    NncdPlanner{"rrt_star", [](auto&&... args) { return rrt_star(args...); }},
+                    NncdPlanner{"lbt_rrt", [](auto&&... args) { return lbt_rrt(args...); }},
+                    NncdPlanner{"fmt_star", [](auto&&... args) { return fmt_star(args...); }},
+                    NncdPlanner{"mplb", [](auto&&... args) { return mplb(args...); }});
 
 // Scenarios of the nncd planners, and those the OMPL peers run on too.
 const std::vector<std::string> kScenarios = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25", "cubicles:robots=1",
                                              "cubicles:robots=2", "grid3d:cells=2"};
-const std::vector<std::string> kPeerScenarios = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25",
-                                                 "cubicles:robots=1", "cubicles:robots=2"};
+const std::vector<std::string> kPeerScenarios = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25", "cubicles:robots=1",
+                                                 "cubicles:robots=2"};
+// Mesh problems of the character users bring (data/README.md): RRT* only,
+// nncd's against OMPL's, each on its own CD (nncd's FCL checker; FCL as
+// OMPL.app calls it), and OMPL's on nncd's checker (ompl_RRTstar_nncd_cd).
+const std::vector<std::string> kMeshScenarios = {"cfg:puzzle", "cfg:apartment", "cfg:spiral", "cfg:bug_trap"};
 // Problems every nncd planner must solve at every size (the guard).
 const std::vector<std::string> kMustSolve = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25"};
 
@@ -216,8 +222,8 @@ PlannerOptions nncd_options(std::size_t n) {
 // One profiled run of an nncd planner on a fresh store, index and profiler;
 // `timer` runs only for the planner call.
 template <class Planner, Space S>
-peers::RunOutcome run_nncd_once(const Planner& planner, const S& space, ChiWorkload& w,
-                                 const PlannerOptions& options, benchmark::State& timer) {
+peers::RunOutcome run_nncd_once(const Planner& planner, const S& space, ChiWorkload& w, const PlannerOptions& options,
+                                benchmark::State& timer) {
   timer.PauseTiming();
   peers::RunOutcome out;  // the same summary as an OMPL run's
   {
@@ -260,7 +266,11 @@ void run_nncd(benchmark::State& state, const Planner& planner, const std::string
   });
 }
 
-void run_peer(benchmark::State& state, const peers::OmplPeer& peer, const std::string& spec, std::size_t n) {
+// `nncd_cd`: the OMPL planner checks states with nncd's checker instead of
+// FCL as OMPL.app calls it (what nncd::use_nncd_collision_checker gives an
+// OMPL user), everything else the same.
+void run_peer(benchmark::State& state, const peers::OmplPeer& peer, const std::string& spec, std::size_t n,
+              bool nncd_cd = false) {
   ChiWorkload& w = chi_workload(spec);
   peers::OmplProblem problem{peers::make_problem_ompl_space(w.problem), w.problem.start, w.problem.goal};
   const double extent = problem.space->getMaximumExtent();
@@ -271,7 +281,8 @@ void run_peer(benchmark::State& state, const peers::OmplPeer& peer, const std::s
                                  .append(std::to_string(w.extent)));
   const peers::OmplBudget budget{n, batch_vertex_count(w, n)};
   for (auto _ : state) {
-    const peers::RunOutcome out = peers::run_ompl_peer(peer, problem, peer_checker(w), w.probes, budget, state);
+    const peers::RunOutcome out =
+        peers::run_ompl_peer(peer, problem, nncd_cd ? *w.checker : peer_checker(w), w.probes, budget, state);
     report(state, out);
   }
 }
@@ -295,7 +306,18 @@ const bool registered = [] {
           kNncdPlanners);
     for (const std::string& spec : kPeerScenarios)
       for (const peers::OmplPeer& peer : peers::ompl_peers())
-        add_chi(std::string("ompl_").append(peer.name), spec, n, [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
+        add_chi(std::string("ompl_").append(peer.name), spec, n,
+                [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
+    for (const std::string& spec : kMeshScenarios) {
+      const auto& rrt = std::get<2>(kNncdPlanners);
+      add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });
+      for (const peers::OmplPeer& peer : peers::ompl_peers())
+        if (std::string(peer.name) == "RRTstar") {
+          add_chi("ompl_RRTstar", spec, n, [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
+          add_chi("ompl_RRTstar_nncd_cd", spec, n,
+                  [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n, true); });
+        }
+    }
   }
   return true;
 }();

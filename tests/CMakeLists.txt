@@ -32,6 +32,11 @@ add_test(NAME cli.collide_prints_answers
          COMMAND sh -c "printf '0.5,0.5\\n0.1,0.1\\n' > cli_poses.csv; $<TARGET_FILE:nncd> collide --scenario hypercube:d=2 --poses cli_poses.csv")
 set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSION "^0\n1\n$")
 
+# The generated benchmark problems of data/ are what their generator writes
+# (tools/make_mesh_problems.py), byte for byte.
+add_test(NAME data.mesh_problems_regenerate
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/make_mesh_problems.py --check)
+
 # The oracle harness, compiled once for every dispatched space and shared by
 # the NN test binaries (each instantiating it cost more than its own tests).
 add_library(nncd_test_nn_oracle STATIC nn_oracle.cpp)
@@ -77,6 +82,11 @@ target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::
 if(TARGET nncd::ompl)
   nncd_test(test_ompl test_ompl.cpp)
   target_link_libraries(test_ompl PRIVATE nncd::ompl)
+  # nncd's checker in OMPL against FCL as OMPL.app calls it (the peer header).
+  nncd_test(test_ompl_collision test_ompl_collision.cpp alloc_counter.cpp)
+  target_include_directories(test_ompl_collision PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+  target_link_libraries(test_ompl_collision PRIVATE nncd::ompl fcl)
+  target_compile_definitions(test_ompl_collision PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
 # The study's Python tools (tools/study.py, tools/report.py) with the nncd

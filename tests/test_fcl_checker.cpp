@@ -60,9 +60,11 @@ TEST(ClearanceField, NeverExceedsTheDistanceAndIsTightWithinTheCap) {
     const double bound = field.lower_bound(p);
     ASSERT_LE(bound, truth) << p.transpose();
     // Inside the grid and below the cap the bound loses at most twice the
-    // distance to the nearest vertex.
+    // distance to the nearest vertex (half a diagonal each way), plus twice
+    // the seeds' half diagonal where the vertex is beyond the exact band
+    // (clearance_field.hpp).
     if (region.contains(p) && truth < 1.5 - 2 * field.spacing()) {
-      EXPECT_GE(bound, truth - std::sqrt(3.0) * field.spacing() - 1e-6);
+      EXPECT_GE(bound, truth - 2.0 * std::sqrt(3.0) * field.spacing() - 1e-6);
       ++tight;
     }
   }

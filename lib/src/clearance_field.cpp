@@ -6,6 +6,7 @@
 #include <list>
 #include <mutex>
 #include <numbers>
+#include <tuple>
 #include <utility>
 
 namespace nncd {
@@ -78,26 +79,37 @@ int mesh_components(const TriangleMesh& mesh, std::vector<int>& component) {
   return count;
 }
 
-bool component_is_closed(const TriangleMesh& mesh, const std::vector<int>& component, int which) {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+std::vector<bool> closed_components(const TriangleMesh& mesh, const std::vector<int>& component, int count) {
+  // One sort of every edge (keyed by component) instead of one pass over
+  // the mesh per component: a CAD world has thousands of components.
+  struct Edge {
+    int component;
+    std::uint32_t a, b;
+    auto key() const { return std::tuple(component, a, b); }
+  };
+  std::vector<Edge> edges;
+  edges.reserve(3 * mesh.triangles.size());
+  std::vector<bool> closed(static_cast<std::size_t>(count), true);
+  std::vector<bool> seen(static_cast<std::size_t>(count), false);
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    if (component[i] != which) continue;
     const auto& t = mesh.triangles[i];
+    const int c = component[i];
+    seen[c] = true;
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      if (a == b) return false;  // a degenerate triangle
-      edges.emplace_back(std::min(a, b), std::max(a, b));
+      if (a == b) closed[c] = false;  // a degenerate triangle
+      edges.push_back({c, std::min(a, b), std::max(a, b)});
     }
   }
-  if (edges.empty()) return false;
-  std::sort(edges.begin(), edges.end());
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.key() < y.key(); });
   for (std::size_t i = 0; i < edges.size();) {
     std::size_t j = i;
-    while (j < edges.size() && edges[j] == edges[i]) ++j;
-    if (j - i != 2) return false;
+    while (j < edges.size() && edges[j].key() == edges[i].key()) ++j;
+    if (j - i != 2) closed[edges[i].component] = false;
     i = j;
   }
-  return true;
+  for (int c = 0; c < count; ++c) closed[c] = closed[c] && seen[c];
+  return closed;
 }
 
 namespace {
@@ -111,12 +123,8 @@ std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& ori
                                       bool& any_closed) {
   std::vector<int> component;
   const int components = mesh_components(world, component);
-  std::vector<bool> closed(static_cast<std::size_t>(components));
-  any_closed = false;
-  for (int c = 0; c < components; ++c) {
-    closed[c] = component_is_closed(world, component, c);
-    any_closed = any_closed || closed[c];
-  }
+  const std::vector<bool> closed = closed_components(world, component, components);
+  any_closed = std::find(closed.begin(), closed.end(), true) != closed.end();
   const std::size_t total = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
   std::vector<bool> inside(total, false);
   if (!any_closed) return inside;
@@ -172,9 +180,9 @@ std::vector<bool> inside_closed_parts(const TriangleMesh& world, const Vec3& ori
 // Squared distances, in cells, from every vertex to the nearest vertex
 // whose value is 0 (others kUnreached), in place: Felzenszwalb and
 // Huttenlocher's lower envelope of parabolas, one pass per axis.
-constexpr double kUnreached = 1e30;
+constexpr float kUnreached = 1e30f;
 
-void distance_transform_1d(const double* f, double* out, int n, std::vector<int>& v, std::vector<double>& z) {
+void distance_transform_1d(const float* f, float* out, int n, std::vector<int>& v, std::vector<double>& z) {
   // Only reached vertices enter the envelope: every value it compares is
   // then a sum of squared integers, exact in double, so the envelope, and
   // with it the lower bound built on it, is exact.
@@ -187,7 +195,7 @@ void distance_transform_1d(const double* f, double* out, int n, std::vector<int>
     double s = -inf;
     while (k >= 0) {
       const int p = v[k];
-      s = ((f[q] + double(q) * q) - (f[p] + double(p) * p)) / (2.0 * (q - p));
+      s = ((double(f[q]) + double(q) * q) - (double(f[p]) + double(p) * p)) / (2.0 * (q - p));
       if (s > z[k]) break;
       --k;
     }
@@ -205,13 +213,13 @@ void distance_transform_1d(const double* f, double* out, int n, std::vector<int>
   for (int q = 0; q < n; ++q) {
     while (z[k + 1] < q) ++k;
     const double d = q - v[k];
-    out[q] = d * d + f[v[k]];
+    out[q] = static_cast<float>(d * d + f[v[k]]);
   }
 }
 
-void squared_distance_transform(std::vector<double>& grid, const int dims[3]) {
+void squared_distance_transform(std::vector<float>& grid, const int dims[3]) {
   const int longest = std::max({dims[0], dims[1], dims[2]});
-  std::vector<double> line(static_cast<std::size_t>(longest)), out(static_cast<std::size_t>(longest));
+  std::vector<float> line(static_cast<std::size_t>(longest)), out(static_cast<std::size_t>(longest));
   std::vector<int> v;
   std::vector<double> z;
   const std::size_t stride[3] = {1, static_cast<std::size_t>(dims[0]),
@@ -245,10 +253,23 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
   origin_ = region.min();
   for (int a = 0; a < 3; ++a) dims_[a] = static_cast<int>(std::ceil(size[a] * inv_spacing_)) + 1;
   const std::size_t total = static_cast<std::size_t>(dims_[0]) * dims_[1] * dims_[2];
-  // Exact distances within a band of two cells about the surface: each
-  // triangle updates the vertices within `band` of its box, so every
-  // distance below `band` is found, by the triangle that attains it.
-  const double band = std::min(cap, 2.0 * spacing_);
+  // Exact distances within a band about the surface: each triangle updates
+  // the vertices within `band` of its box, so every distance below `band` is
+  // found, by the triangle that attains it. Two cells where that costs at
+  // most kBandWork vertex visits, else one (the band must only hold the
+  // seeds below, which lie within half a diagonal): large triangles on a
+  // fine grid would otherwise cost seconds.
+  constexpr double kBandWork = 4e6;
+  const auto band_work = [&](double band) {
+    double work = 0.0;
+    for (const auto& t : world.triangles) {
+      const Vec3 &a = world.vertices[t[0]], &b = world.vertices[t[1]], &c = world.vertices[t[2]];
+      const Vec3 size = a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c);
+      work += ((size.array() + 2.0 * band) * inv_spacing_ + 1.0).prod();
+    }
+    return work;
+  };
+  const double band = band_work(2.0 * spacing_) <= kBandWork ? 2.0 * spacing_ : spacing_;
   std::vector<double> exact(total, band);
   for (const auto& t : world.triangles) {
     const Vec3 &a = world.vertices[t[0]], &b = world.vertices[t[1]], &c = world.vertices[t[2]];
@@ -280,11 +301,12 @@ ClearanceField::ClearanceField(const TriangleMesh& world, const Eigen::AlignedBo
   // every vertex in O(vertices), where exact distances up to a cap of many
   // cells would cost O(triangles x cap^3) (seconds on a 40k-triangle world).
   const double h = 0.5 * std::sqrt(3.0) * spacing_;
-  std::vector<double> seeds(total);
-  for (std::size_t i = 0; i < total; ++i) seeds[i] = exact[i] <= h ? 0.0 : kUnreached;
+  // Squared distances in cells are integers below 2^24: exact in float.
+  std::vector<float> seeds(total);
+  for (std::size_t i = 0; i < total; ++i) seeds[i] = exact[i] <= h ? 0.0f : kUnreached;
   squared_distance_transform(seeds, dims_);
   for (std::size_t i = 0; i < total; ++i)
-    if (!(exact[i] < band)) exact[i] = std::max(band, std::sqrt(seeds[i]) * spacing_ - h);
+    if (!(exact[i] < band)) exact[i] = std::max(band, std::sqrt(double(seeds[i])) * spacing_ - h);
   const std::vector<bool> inside = inside_closed_parts(world, origin_, spacing_, dims_, has_solids_);
   values_.resize(total);
   unit_ = cap / 32767.0;

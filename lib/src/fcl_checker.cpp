@@ -1,5 +1,6 @@
 #include "nncd/collision/fcl_checker.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -33,6 +34,19 @@ constexpr std::size_t kProbeVertices = 64;
 
 // The clearance field's budget: 1M vertices, 2 MB, a core's L2 cache here.
 constexpr double kFieldVertices = 1e6;
+
+// The vertices the field may have so that set-up stays bounded: building it
+// may cost up to 0.3 s of set-up in all, or 40% of what FCL's own model
+// building costs, whichever allows more. Both costs are estimated from
+// counts (per world triangle: about 5 us for FCL's OBBRSS build, 1.2 us for
+// the field's exact band; 0.08 us per field vertex, measured on x86-64), so
+// the choice, and with it every answer's path, is the same on every machine.
+double field_vertex_budget(const TriangleMesh& world) {
+  const double triangles = static_cast<double>(world.triangle_count());
+  const double fcl_seconds = 5e-6 * triangles;
+  const double allowed = std::max(0.3 - fcl_seconds, 0.4 * fcl_seconds);
+  return std::clamp((allowed - 1.2e-6 * triangles) / 8e-8, 6.4e4, kFieldVertices);
+}
 
 template <class BV>
 std::unique_ptr<fcl::BVHModel<BV>> make_model(const TriangleMesh& mesh) {
@@ -133,7 +147,7 @@ class FclImpl final : public FclChecker::Impl {
     if (options.clearance_field && world_) {
       // The grid covers every place a robot point can be; its cells are a
       // twelfth of the smallest robot (so a robot near an obstacle still has
-      // spheres the field can clear), coarser only past kFieldVertices.
+      // spheres the field can clear), coarser only past the vertex budget.
       double smallest = std::numeric_limits<double>::infinity();
       Eigen::AlignedBox3d robot_z;
       for (const Geometry& robot : scene.robots) {
@@ -152,7 +166,7 @@ class FclImpl final : public FclChecker::Impl {
         spacing = region.sizes().maxCoeff() / options.field_cells;
       } else {
         const Vec3 size = region.sizes().array() + 2.0 * spacing;
-        spacing = std::max(spacing, std::cbrt(size.prod() / kFieldVertices));
+        spacing = std::max(spacing, std::cbrt(size.prod() / field_vertex_budget(scene.obstacles.mesh)));
       }
       region.min().array() -= spacing;
       region.max().array() += spacing;

@@ -55,12 +55,14 @@ ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
       b_(&b),
       node_stamp_(b.nodes.size(), 0),
       triangle_stamp_(b.triangles.size(), 0),
-      nodes_(b.nodes.size()),
-      triangles_(b.triangles.size()) {
+      nodes_(new Mapped[b.nodes.size()]),
+      triangles_(new std::array<Vec3, 3>[b.triangles.size()]) {
   // Rounding in the sphere test is relative to the coordinates involved;
   // the test only rejects pairs apart by more than this.
   slack_ = 1e-9 * (1.0 + a.scale + b.scale);
-  stack_.reserve(256);
+  stack_.reserve(kMaxFront + 256);
+  front_.reserve(kMaxFront);
+  next_front_.reserve(kMaxFront);
 }
 
 const ObbCollider::Mapped& ObbCollider::mapped_node(int i) {
@@ -104,29 +106,44 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   }
   if (witness_.first >= 0 && triangles_touch(witness_.first, witness_.second, counts)) return true;
 
-  const auto& na = a_->nodes;
+  // Start from the last query's front when there is one (see the header),
+  // unless the root pair alone now sets the models apart.
   stack_.clear();
-  stack_.emplace_back(0, 0);
+  next_front_.clear();
+  recording_ = true;
+  // Only when this query is close to the last: how far any point of b (within
+  // its root sphere) moved in a's frame, against a tenth of a's root radius.
+  // Far jumps (uniform samples) leave the front deep for nothing.
+  const ObbHierarchy::Node& rb = b_->nodes[0];
+  const double moved = (t_ - last_t_).norm() + (r_ - last_r_).norm() * (rb.centre.norm() + rb.radius);
+  last_r_ = r_;
+  last_t_ = t_;
+  const bool from_front = !front_.empty() && moved < 0.1 * a_->nodes[0].radius;
+  if (from_front) {
+    if (apart(0, 0, counts)) {
+      front_.assign(1, {0, 0});
+      return false;
+    }
+    stack_.assign(front_.rbegin(), front_.rend());  // popped in the order recorded
+  } else {
+    stack_.emplace_back(0, 0);
+  }
   while (!stack_.empty()) {
     const auto [ia, ib] = stack_.back();
     stack_.pop_back();
-    const ObbHierarchy::Node& x = na[ia];
-    const ObbHierarchy::Node& y = b_->nodes[ib];
-    const Mapped& my = mapped_node(ib);
-    const Vec3 gap = my.centre - x.centre;
-    const double reach = x.radius + y.radius + slack_;
-    if (gap.squaredNorm() > reach * reach) {
-      ++counts.sphere_rejects;
+    if (apart(ia, ib, counts)) {
+      remember(ia, ib);
       continue;
     }
-    // FCL's BVTesting: its box test in a's box frame.
-    ++counts.box_tests;
-    if (boxes_disjoint(x.axis, x.extent, my.axis, y.extent, gap)) continue;
+    const ObbHierarchy::Node& x = a_->nodes[ia];
+    const ObbHierarchy::Node& y = b_->nodes[ib];
     if (x.leaf() && y.leaf()) {
       if (triangles_touch(ia, ib, counts)) {
         witness_ = {ia, ib};
+        front_.clear();  // the traversal stopped early: its front is not a cut
         return true;
       }
+      remember(ia, ib);
       continue;
     }
     // FCL's firstOverSecond: split a when b is a leaf, or a is the larger.
@@ -140,7 +157,39 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
       stack_.emplace_back(ia, y.first_child);
     }
   }
+  // A front only deepens; once it is much larger than a traversal from the
+  // root would leave, the next query starts from the root again.
+  if (!recording_ || (from_front && next_front_.size() > 2 * root_front_size_ + 16)) {
+    front_.clear();
+  } else {
+    if (!from_front) root_front_size_ = next_front_.size();
+    front_.swap(next_front_);
+  }
   return false;
+}
+
+bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
+  const ObbHierarchy::Node& x = a_->nodes[ia];
+  const ObbHierarchy::Node& y = b_->nodes[ib];
+  const Mapped& my = mapped_node(ib);
+  const Vec3 gap = my.centre - x.centre;
+  const double reach = x.radius + y.radius + slack_;
+  if (gap.squaredNorm() > reach * reach) {
+    ++counts.sphere_rejects;
+    return true;
+  }
+  // FCL's BVTesting: its box test in a's box frame.
+  ++counts.box_tests;
+  return boxes_disjoint(x.axis, x.extent, my.axis, y.extent, gap);
+}
+
+void ObbCollider::remember(int ia, int ib) {
+  if (!recording_) return;
+  if (next_front_.size() == next_front_.capacity()) {  // never allocate in a query
+    recording_ = false;
+    return;
+  }
+  next_front_.emplace_back(ia, ib);
 }
 
 }  // namespace nncd::detail

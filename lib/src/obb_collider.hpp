@@ -15,10 +15,21 @@
 //    mean boxes apart, and FCL's box test on such a pair (it is conservative)
 //    could at most lead to triangle tests that all fail;
 //  - the triangle pair that touched last is tried first (consecutive checks
-//    of a planner are close: a contact usually persists).
+//    of a planner are close: a contact usually persists);
+//  - a free query starts where the last one stopped: the pairs it found
+//    apart or tested as leaves (its front, a cut of the tree of pairs, so
+//    every triangle pair lies below exactly one of them) are tested first,
+//    and only those that now overlap are opened, when the pose moved by
+//    less than a tenth of the first model's size since the last query.
+//    Close consecutive poses (a motion's states) skip the pairs above the
+//    front. It is Ehmann and
+//    Lin's front tracking, which FCL has (BVHFrontList) but OMPL.app does
+//    not use. The answer is unchanged: a touching triangle pair has
+//    overlapping boxes all the way up, so both ways reach it.
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -65,7 +76,11 @@ class ObbCollider {
     Eigen::Matrix3d axis;
     Vec3 centre;
   };
+  static constexpr std::size_t kMaxFront = 4096;  // pairs kept; a larger front is dropped
+
   const Mapped& mapped_node(int i);
+  bool apart(int ia, int ib, TraversalCounts& counts);  // sphere, then FCL's box test
+  void remember(int ia, int ib);                        // onto the next front
   const std::array<Vec3, 3>& mapped_triangle(int t);
   bool triangles_touch(int node_a, int node_b, TraversalCounts& counts);
 
@@ -73,12 +88,19 @@ class ObbCollider {
   const ObbHierarchy* b_;
   Eigen::Matrix3d r_;  // b's frame to a's: FCL's relativeTransform
   Vec3 t_;
+  Eigen::Matrix3d last_r_ = Eigen::Matrix3d::Zero();  // the last query's
+  Vec3 last_t_ = Vec3::Zero();
   double slack_ = 0.0;  // absolute tolerance of the sphere test
   std::uint32_t query_ = 0;
   std::vector<std::uint32_t> node_stamp_, triangle_stamp_;  // query that mapped it
-  std::vector<Mapped> nodes_;
-  std::vector<std::array<Vec3, 3>> triangles_;
+  // Written before read (the stamps say when): left uninitialised, so that
+  // building a collider on a large world touches no memory it will not use.
+  std::unique_ptr<Mapped[]> nodes_;
+  std::unique_ptr<std::array<Vec3, 3>[]> triangles_;
   std::vector<std::pair<int, int>> stack_;
+  std::vector<std::pair<int, int>> front_, next_front_;
+  std::size_t root_front_size_ = 0;      // the front a traversal from the root left
+  bool recording_ = true;                // false once the next front overflowed
   std::pair<int, int> witness_{-1, -1};  // leaf pair of the last contact
 };
 

@@ -1,8 +1,10 @@
 // Uses the installed package: parses a spec, dispatches to the typed space,
 // evaluates a distance and the connection radius of Eq. 1 for SE(3). With
 // nncd::ompl (NNCD_CONSUMER_OMPL), also solves a small OMPL problem with
-// RRTstar on nncd's backend, profiled. Exits non-zero unless everything is
-// finite and positive (and, with OMPL, solved and counted).
+// RRTstar on nncd's backend, profiled, and checks a scenario's start state
+// with nncd's collision checker installed in OMPL. Exits non-zero unless
+// everything is finite and positive (and, with OMPL, solved, counted and the
+// start valid).
 
 #include <cmath>
 #include <cstdio>
@@ -17,8 +19,10 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
+#include "nncd/ompl/collision_checker.hpp"
 #include "nncd/ompl/nearest_neighbors.hpp"
 #include "nncd/ompl/profile.hpp"
+#include "nncd/scenario/scenario.hpp"
 
 // An SE(2) robot in the unit square with a disc in the middle.
 bool ompl_ok() {
@@ -47,7 +51,19 @@ bool ompl_ok() {
   nncd::use_nncd_nearest_neighbors(*planner, "kd_tree");           // the one line
   const nncd::OmplProfile p = nncd::profile_solve(*planner, 0.5);  // the one call
   std::printf("nncd_consumer: %s\n", p.to_json().c_str());
-  return p.solved && p.profile.count(nncd::Primitive::kCd) > 0 && p.profile.count(nncd::Primitive::kNearest) > 0;
+  if (!(p.solved && p.profile.count(nncd::Primitive::kCd) > 0 && p.profile.count(nncd::Primitive::kNearest) > 0))
+    return false;
+
+  // nncd's collision checker in OMPL, on a scenario's problem: one call.
+  const nncd::Problem problem = nncd::make_scenario("random_polygons:polygons=5,robots=1");
+  auto psi = std::make_shared<ob::SpaceInformation>(nncd::make_ompl_problem_space(problem));
+  const auto checker = nncd::use_nncd_collision_checker(psi, problem);
+  psi->setup();
+  const auto ppdef = nncd::make_ompl_problem_definition(psi, problem);
+  const bool start_valid = psi->isValid(ppdef->getStartState(0));
+  std::printf("nncd_consumer: %s start valid %d, %llu FCL check(s)\n", problem.name.c_str(), start_valid,
+              static_cast<unsigned long long>(checker->stats().calls));
+  return start_valid && checker->stats().calls == 1;
 }
 #else
 bool ompl_ok() { return true; }
@@ -73,7 +89,9 @@ int main() {
     return 1;
   }
   if (!ompl_ok()) {
-    std::fprintf(stderr, "nncd_consumer: FAIL: OMPL's RRTstar on nncd's backend did not solve, or was not profiled\n");
+    std::fprintf(stderr,
+                 "nncd_consumer: FAIL: OMPL's RRTstar on nncd's backend did not solve, or was not profiled, "
+                 "or nncd's checker in OMPL rejected the start\n");
     return 1;
   }
   std::printf("nncd_consumer: OK\n");

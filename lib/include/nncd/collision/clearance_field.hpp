@@ -31,11 +31,12 @@ class ClearanceField {
   ClearanceField() = default;
 
   /// Samples `world` on a grid over `region` with about `cells` cells along
-  /// its longest side. Distances are exact within two cells of the surface;
-  /// beyond, a lower bound at most half a cell diagonal below the distance
-  /// (from a distance transform), and `cap` beyond `cap`. Set-up is
+  /// its longest side. Distances are exact within two cells of the surface
+  /// (one, where two would cost more than 4M point-triangle tests);
+  /// beyond, a lower bound at most a cell diagonal below the distance (from
+  /// a distance transform), and `cap` beyond `cap`. Set-up is
   /// O(triangles + vertices) with a small constant, whatever `cap`; memory
-  /// is 2 bytes a vertex (10 bytes a vertex while building). A world with
+  /// is 2 bytes a vertex (14 bytes a vertex while building). A world with
   /// no triangles is +infinity away from everything, and everything is
   /// outside it.
   ClearanceField(const TriangleMesh& world, const Eigen::AlignedBox3d& region, int cells, double cap);
@@ -121,8 +122,9 @@ double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, cons
 /// as a component index per triangle; returns the number of components.
 int mesh_components(const TriangleMesh& mesh, std::vector<int>& component);
 
-/// Whether the triangles of one component form a closed surface: every edge
-/// is shared by exactly two of them.
-bool component_is_closed(const TriangleMesh& mesh, const std::vector<int>& component, int which);
+/// Whether the triangles of each component (of `count`, as mesh_components
+/// labels them) form a closed surface: every edge shared by exactly two
+/// triangles of it, none degenerate. O(m log m) for m triangles.
+std::vector<bool> closed_components(const TriangleMesh& mesh, const std::vector<int>& component, int count);
 
 }  // namespace nncd

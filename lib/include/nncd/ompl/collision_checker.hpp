@@ -1,0 +1,438 @@
+#pragma once
+// nncd's collision checker inside OMPL, with one call:
+//
+//   const nncd::Problem problem = nncd::load_omplapp_problem("wall_hole.cfg");  // or make_scenario(...)
+//   auto si = std::make_shared<ompl::base::SpaceInformation>(nncd::make_ompl_problem_space(problem));
+//   auto checker = nncd::use_nncd_collision_checker(si, problem);  // FclChecker by default
+//   /* ... plan ...; checker->stats().calls, checker->calls() ... */
+//
+// The pieces:
+//
+//   OmplSceneValidityChecker  an ompl::base::StateValidityChecker whose
+//                             isValid(state) reads the OMPL state into
+//                             nncd's layout (one scratch buffer, no
+//                             allocation) and asks an nncd Checker.
+//   OmplSceneMotionValidator  OMPL's DiscreteMotionValidator, the same
+//                             states checked in the same order, without
+//                             its allocations per motion (one scratch
+//                             state and one queue, reused).
+//   use_nncd_collision_checker  installs both into a SpaceInformation and
+//                             returns the validity checker (its stats).
+//   make_ompl_problem_space / make_ompl_problem_definition
+//                             the OMPL space (bounded by the problem's box)
+//                             and the start and goal, as OMPL.app builds
+//                             them from a .cfg.
+//
+// State layouts. The OMPL space must hold the problem's values in nncd's
+// order (nncd/ompl/space.hpp): x, y, z, qx, qy, qz, qw per SE(3) robot,
+// x, y, theta per SE(2) robot, the d coordinates of the hypercube. The
+// space is read part by part: RealVectorStateSpace (its n values),
+// SO2StateSpace (the angle), SO3StateSpace (x, y, z, w) and any
+// CompoundStateSpace of these, nested as deep as it likes. So SE3StateSpace
+// (one robot), a CompoundStateSpace of k SE3StateSpace (k robots: how
+// OMPL.app's SE3MultiRigidBodyPlanning builds it), their SE(2) twins, a
+// hand-made R3 x SO3, and subclasses of these (DubinsStateSpace: the metric
+// does not matter for validity) all match. Anything else, or values in
+// another order or number (an SE2 space for an SE3 problem, one robot for
+// two), is an InputError naming what was expected and what was found,
+// thrown before the checker is built or anything is installed.
+//
+// Bounds. OMPL.app's FCL validity checker answers
+// `si->satisfiesBounds(state) && fcl_valid(state)`; so does this one: a
+// state out of the OMPL space's bounds (OMPL's test: translations within
+// the RealVector bounds up to machine epsilon, a unit quaternion, an angle in
+// [-pi, pi]) is invalid without a collision check (counted in
+// out_of_space_bounds()). The nncd checker then tests the problem's own box
+// (Scene::bounds, closed) as it always does (CheckStats::out_of_bounds). So
+// the box that applies is the intersection of the two; with the space of
+// make_ompl_problem_space (bounded by the problem's box, as OMPL.app bounds
+// it from the same .cfg) the two are the same box.
+//
+// Motions go through `si->isValid()`, as OMPL's DiscreteMotionValidator's
+// do: with the validity checker installed here that is the nncd checker,
+// and a decorator put between them (nncd::profile_solve's timed CD, a user's
+// extra constraint) sees every check, CD inside LP included.
+//
+// Lifetime and threads: nncd's checkers hold their own copy of what they
+// need of the scene, so the Problem may go once the checker is built. Like
+// nncd's checkers, these objects keep scratch space: one planner thread at a
+// time (OMPL's single-threaded planners; PRM's second thread only searches
+// its graph).
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SO2StateSpace.h>
+#include <ompl/base/spaces/SO3StateSpace.h>
+
+#include "nncd/collision/checker.hpp"
+#include "nncd/core/error.hpp"
+#include "nncd/ompl/space.hpp"
+#include "nncd/scenario/problem.hpp"
+#include "nncd/space/spec.hpp"
+
+namespace nncd {
+
+/// Which nncd checker use_nncd_collision_checker builds (Problem::make_checker).
+struct OmplCollisionOptions {
+  CheckerKind kind = CheckerKind::kFcl;
+  CheckerOptions checker;  // margin, bounding volume, clearance field
+};
+
+namespace detail {
+
+// Reads an OMPL state's values in OMPL's value order into a double array,
+// by the parts found once at construction (a path of component indices to
+// each RealVector, SO2 or SO3 part): no virtual call, no allocation.
+class OmplStateReader {
+ public:
+  explicit OmplStateReader(const ompl::base::StateSpace& space) { collect(space); }
+
+  /// The first part that holds values nncd cannot read (its OMPL name);
+  /// empty when every part is readable.
+  const std::string& unsupported() const { return unsupported_; }
+  /// One letter per value: 'R' a real coordinate, 'A' an SO(2) angle, 'Q' a
+  /// quaternion component.
+  const std::string& value_kinds() const { return kinds_; }
+  int size() const { return static_cast<int>(kinds_.size()); }
+
+  /// The parts, e.g. "R3 x SO3 x R3 x SO3".
+  std::string describe() const {
+    std::string out;
+    for (const Part& p : parts_) {
+      if (!out.empty()) out += " x ";
+      out += p.kind == Kind::kReal ? std::string("R") + std::to_string(p.values) : p.kind == Kind::kSO2 ? "SO2" : "SO3";
+    }
+    if (!unsupported_.empty()) {
+      if (!out.empty()) out += " x ";
+      out += "'";
+      out += unsupported_;
+      out += "' (not readable)";
+    }
+    return out.empty() ? "no values" : out;
+  }
+
+  void read(const ompl::base::State* state, double* out) const {
+    namespace ob = ompl::base;
+    for (const Part& p : parts_) {
+      const ob::State* s = state;
+      for (std::uint32_t i = p.path_begin; i < p.path_end; ++i) s = s->as<ob::CompoundState>()->components[path_[i]];
+      switch (p.kind) {
+        case Kind::kReal: {
+          const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+          for (unsigned k = 0; k < p.values; ++k) *out++ = v[k];
+          break;
+        }
+        case Kind::kSO2:
+          *out++ = s->as<ob::SO2StateSpace::StateType>()->value;
+          break;
+        case Kind::kSO3: {
+          const auto* q = s->as<ob::SO3StateSpace::StateType>();
+          out[0] = q->x;
+          out[1] = q->y;
+          out[2] = q->z;
+          out[3] = q->w;
+          out += 4;
+          break;
+        }
+      }
+    }
+  }
+
+ private:
+  enum class Kind { kReal, kSO2, kSO3 };
+  struct Part {
+    Kind kind;
+    unsigned values;
+    std::uint32_t path_begin, path_end;  // into path_
+  };
+
+  void collect(const ompl::base::StateSpace& space) {
+    namespace ob = ompl::base;
+    if (const auto* r = dynamic_cast<const ob::RealVectorStateSpace*>(&space)) {
+      add(Kind::kReal, r->getDimension(), 'R');
+    } else if (dynamic_cast<const ob::SO2StateSpace*>(&space) != nullptr) {
+      add(Kind::kSO2, 1, 'A');
+    } else if (dynamic_cast<const ob::SO3StateSpace*>(&space) != nullptr) {
+      add(Kind::kSO3, 4, 'Q');
+    } else if (const auto* c = dynamic_cast<const ob::CompoundStateSpace*>(&space)) {
+      for (unsigned i = 0; i < c->getSubspaceCount() && unsupported_.empty(); ++i) {
+        stack_.push_back(i);
+        collect(*c->getSubspace(i));
+        stack_.pop_back();
+      }
+    } else if (unsupported_.empty()) {
+      unsupported_ = space.getName();
+    }
+  }
+
+  void add(Kind kind, unsigned values, char letter) {
+    const auto begin = static_cast<std::uint32_t>(path_.size());
+    path_.insert(path_.end(), stack_.begin(), stack_.end());
+    parts_.push_back(Part{kind, values, begin, static_cast<std::uint32_t>(path_.size())});
+    kinds_.append(values, letter);
+  }
+
+  std::vector<Part> parts_;
+  std::vector<unsigned> path_;
+  std::vector<unsigned> stack_;  // during collect()
+  std::string kinds_;
+  std::string unsupported_;
+};
+
+// The value kinds of the problem's state layout, and its description.
+inline std::pair<std::string, std::string> problem_layout(const Problem& problem) {
+  if (problem.hypercube) {
+    const int d = problem.hypercube->dimension;
+    return {std::string(static_cast<std::size_t>(d), 'R'),
+            std::string("R") + std::to_string(d) + " (the point's coordinates)"};
+  }
+  if (!problem.scene) throw InputError("problem '" + problem.name + "' has no geometry");
+  const Scene& scene = *problem.scene;
+  const bool planar = scene.pose == PoseKind::kPlanar;
+  const int k = scene.robot_count();
+  std::string kinds, parts;
+  for (int i = 0; i < k; ++i) {
+    kinds += planar ? "RRA" : "RRRQQQQ";
+    parts += std::string(i > 0 ? " x " : "") + (planar ? "R2 x SO2" : "R3 x SO3");
+  }
+  const std::string robots = std::to_string(k) + (planar ? " SE(2) robot" : " SE(3) robot") + (k == 1 ? "" : "s");
+  return {kinds, robots + ", " + (planar ? "x,y,theta" : "x,y,z,qx,qy,qz,qw") + (k == 1 ? "" : " each") + ": " + parts};
+}
+
+// InputError unless `reader` (of `space`) reads exactly the problem's layout.
+inline void check_layout(const OmplStateReader& reader, const ompl::base::StateSpace& space, const Problem& problem) {
+  const auto [kinds, expected] = problem_layout(problem);
+  if (reader.unsupported().empty() && reader.value_kinds() == kinds) return;
+  const std::optional<SpaceSpec> spec = nncd_spec_of(space);
+  const std::string found = reader.describe();
+  const std::string name = spec ? spec->to_string() : "";
+  throw InputError("nncd: the OMPL state space does not match problem '" + problem.name + "': expected " +
+                   problem.space + " (" + expected + "), got " +
+                   (name.empty() || name == found ? found : name + " (" + found + ")"));
+}
+
+}  // namespace detail
+
+/// isValid(state) = the OMPL space's bounds, then an nncd Checker (see the header).
+class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker {
+ public:
+  /// Builds problem.make_checker(options.kind, options.checker) (FclChecker
+  /// by default) after checking the layout. Throws InputError when the
+  /// space's layout is not the problem's, or the problem lacks what the
+  /// checker kind needs.
+  OmplSceneValidityChecker(const ompl::base::SpaceInformationPtr& si, const Problem& problem,
+                           const OmplCollisionOptions& options = {})
+      : OmplSceneValidityChecker(si, problem, nullptr, options) {}
+
+  /// Asks `checker` (any nncd Checker in the problem's state layout: a
+  /// BoxChecker, a TimedChecker over one, ...). Throws InputError as above,
+  /// or when checker's state size is not the problem's.
+  OmplSceneValidityChecker(const ompl::base::SpaceInformationPtr& si, const Problem& problem,
+                           std::shared_ptr<Checker> checker)
+      : OmplSceneValidityChecker(si, problem, std::move(checker), {}) {}
+
+  bool isValid(const ompl::base::State* state) const override {
+    ++calls_;
+    if (!space_->satisfiesBounds(state)) {  // OMPL.app's first test
+      ++out_of_space_bounds_;
+      return false;
+    }
+    reader_.read(state, values_.data());
+    return checker_->valid(values_.data());
+  }
+
+  /// The nncd checker, and its counts (the calls that passed the OMPL bounds).
+  Checker& checker() const { return *checker_; }
+  const CheckStats& stats() const { return checker_->stats(); }
+  /// isValid calls, and those rejected by the OMPL space's bounds alone.
+  std::uint64_t calls() const { return calls_; }
+  std::uint64_t out_of_space_bounds() const { return out_of_space_bounds_; }
+  void reset_stats() {
+    calls_ = out_of_space_bounds_ = 0;
+    checker_->reset_stats();
+  }
+
+  /// The state's values in nncd's layout (the problem's state_size()).
+  void to_nncd(const ompl::base::State* state, double* out) const { reader_.read(state, out); }
+
+ private:
+  OmplSceneValidityChecker(const ompl::base::SpaceInformationPtr& si, const Problem& problem,
+                           std::shared_ptr<Checker> checker, const OmplCollisionOptions& options)
+      : StateValidityChecker(si), space_(si->getStateSpace()), reader_(*space_) {
+    detail::check_layout(reader_, *space_, problem);
+    if (checker == nullptr) checker = problem.make_checker(options.kind, options.checker);
+    if (checker->state_size() != reader_.size())
+      throw InputError(std::string("nncd::OmplSceneValidityChecker: checker '") + checker->name() + "' takes " +
+                       std::to_string(checker->state_size()) + " values per state, problem '" + problem.name +
+                       "' has " + std::to_string(reader_.size()));
+    checker_ = std::move(checker);
+    values_.resize(static_cast<std::size_t>(reader_.size()));
+  }
+
+  ompl::base::StateSpacePtr space_;
+  detail::OmplStateReader reader_;
+  std::shared_ptr<Checker> checker_;
+  mutable std::vector<double> values_;  // scratch: the state in nncd's layout
+  mutable std::uint64_t calls_ = 0;
+  mutable std::uint64_t out_of_space_bounds_ = 0;
+};
+
+/// OMPL's DiscreteMotionValidator (OMPL 1.5) without its allocations: the
+/// same states, in the same order, through si->isValid(), and the same
+/// valid/invalid counts. checkMotion(s1, s2): s2 first, then the interior
+/// states j / n (n = the space's validSegmentCount(s1, s2), its longest
+/// valid segment) by breadth-first bisection of [1, n - 1]. The lastValid
+/// variant: j = 1 .. n - 1 in order, then s2; on the first invalid one,
+/// lastValid.second = (j - 1) / n and lastValid.first (when not null) that
+/// state. One exception, where OMPL divides by zero: s1 == s2 (n = 0) with
+/// s2 invalid gives lastValid.second = 0 (s1), where OMPL's is -inf.
+class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
+ public:
+  explicit OmplSceneMotionValidator(const ompl::base::SpaceInformationPtr& si)
+      : MotionValidator(si), space_(si->getStateSpace()), test_(space_->allocState()) {}
+  ~OmplSceneMotionValidator() override { space_->freeState(test_); }
+  OmplSceneMotionValidator(const OmplSceneMotionValidator&) = delete;
+  OmplSceneMotionValidator& operator=(const OmplSceneMotionValidator&) = delete;
+
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override {
+    // s1 is assumed valid.
+    if (!check(s2)) {
+      ++invalid_;
+      return false;
+    }
+    bool ok = true;
+    const int n = static_cast<int>(space_->validSegmentCount(s1, s2));
+    if (n >= 2) {
+      queue_.clear();  // reused: grows only for a motion longer than any before
+      queue_.emplace_back(1, n - 1);
+      for (std::size_t head = 0; head < queue_.size(); ++head) {
+        const auto [lo, hi] = queue_[head];
+        const int mid = (lo + hi) / 2;
+        space_->interpolate(s1, s2, static_cast<double>(mid) / static_cast<double>(n), test_);
+        if (!check(test_)) {
+          ok = false;
+          break;
+        }
+        if (lo < mid) queue_.emplace_back(lo, mid - 1);
+        if (hi > mid) queue_.emplace_back(mid + 1, hi);
+      }
+    }
+    ++(ok ? valid_ : invalid_);
+    return ok;
+  }
+
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override {
+    bool ok = true;
+    const int n = static_cast<int>(space_->validSegmentCount(s1, s2));
+    const auto fail_after = [&](int j) {  // j: the last valid index
+      last_valid.second = n > 0 ? static_cast<double>(j) / static_cast<double>(n) : 0.0;
+      if (last_valid.first != nullptr) space_->interpolate(s1, s2, last_valid.second, last_valid.first);
+      ok = false;
+    };
+    for (int j = 1; j < n; ++j) {
+      space_->interpolate(s1, s2, static_cast<double>(j) / static_cast<double>(n), test_);
+      if (!check(test_)) {
+        fail_after(j - 1);
+        break;
+      }
+    }
+    if (ok && !check(s2)) fail_after(n - 1);
+    ++(ok ? valid_ : invalid_);
+    return ok;
+  }
+
+  /// States checked by this validator (each one si->isValid call).
+  std::uint64_t checks() const { return checks_; }
+
+ private:
+  bool check(const ompl::base::State* state) const {
+    ++checks_;
+    return si_->isValid(state);
+  }
+
+  ompl::base::StateSpacePtr space_;
+  ompl::base::State* test_;  // the scratch state
+  mutable std::vector<std::pair<int, int>> queue_;
+  mutable std::uint64_t checks_ = 0;
+};
+
+/// Installs an OmplSceneValidityChecker (options.kind, FCL by default) and
+/// an OmplSceneMotionValidator into `si`, and returns the checker. Throws
+/// InputError, leaving `si` as it was, when the space's layout is not the
+/// problem's (see the header). A SpaceInformation set up before is set up
+/// again (OMPL's setters clear the flag).
+inline std::shared_ptr<OmplSceneValidityChecker> use_nncd_collision_checker(const ompl::base::SpaceInformationPtr& si,
+                                                                            const Problem& problem,
+                                                                            const OmplCollisionOptions& options = {}) {
+  auto checker = std::make_shared<OmplSceneValidityChecker>(si, problem, options);
+  const bool was_setup = si->isSetup();
+  si->setStateValidityChecker(checker);
+  si->setMotionValidator(std::make_shared<OmplSceneMotionValidator>(si));
+  if (was_setup) si->setup();
+  return checker;
+}
+
+/// The same with a checker of the user's, in the problem's state layout.
+inline std::shared_ptr<OmplSceneValidityChecker> use_nncd_collision_checker(const ompl::base::SpaceInformationPtr& si,
+                                                                            const Problem& problem,
+                                                                            std::shared_ptr<Checker> checker) {
+  auto validity = std::make_shared<OmplSceneValidityChecker>(si, problem, std::move(checker));
+  const bool was_setup = si->isSetup();
+  si->setStateValidityChecker(validity);
+  si->setMotionValidator(std::make_shared<OmplSceneMotionValidator>(si));
+  if (was_setup) si->setup();
+  return validity;
+}
+
+/// The problem's C-space as OMPL.app builds it: SE3StateSpace / SE2StateSpace
+/// for one robot, a CompoundStateSpace of k of them (weight 1 each) for k,
+/// RealVectorStateSpace(d) for the hypercube; OMPL's default weights, every
+/// translation bounded by the problem's box (Problem::lower, upper).
+inline ompl::base::StateSpacePtr make_ompl_problem_space(const Problem& problem) {
+  namespace ob = ompl::base;
+  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(problem.lower.size()));
+  bounds.low = problem.lower;
+  bounds.high = problem.upper;
+  const auto bound = [&](const auto& self, ob::StateSpace& s) -> void {
+    if (auto* r = dynamic_cast<ob::RealVectorStateSpace*>(&s)) {
+      if (r->getDimension() != bounds.low.size())
+        throw InputError("problem '" + problem.name + "': its box has " + std::to_string(bounds.low.size()) +
+                         " axes, its space " + problem.space + " a translation of " +
+                         std::to_string(r->getDimension()));
+      r->setBounds(bounds);
+    } else if (auto* c = dynamic_cast<ob::CompoundStateSpace*>(&s)) {
+      for (unsigned i = 0; i < c->getSubspaceCount(); ++i) self(self, *c->getSubspace(i));
+    }
+  };
+  bound(bound, *space);
+  return space;
+}
+
+/// A ProblemDefinition on `si` with the problem's start and goal states.
+inline ompl::base::ProblemDefinitionPtr make_ompl_problem_definition(const ompl::base::SpaceInformationPtr& si,
+                                                                     const Problem& problem) {
+  namespace ob = ompl::base;
+  const ob::StateSpace& space = *si->getStateSpace();
+  detail::check_layout(detail::OmplStateReader(space), space, problem);
+  ob::ScopedState<> start(si), goal(si);
+  copy_to_ompl(space, problem.start.data(), start.get());
+  copy_to_ompl(space, problem.goal.data(), goal.get());
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  return pdef;
+}
+
+}  // namespace nncd
