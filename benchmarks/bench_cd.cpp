@@ -5,6 +5,8 @@
 //   LP/<scenario spec>/<checker>/res_milli:<r>  one valid_motion() per iteration,
 //   LP/<scenario spec>/<checker>/step_milli:<s>   resolution r/1000 of the extent or STEP s/1000
 //
+// fcl_nofield is nncd's fcl without its clearance test (CD, and LP at
+// res_milli:10): what the test adds or costs on each problem.
 // Scenarios are the paper's four and the OMPL.app-format problems of data/
 // (cfg:<name>). Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
@@ -20,6 +22,7 @@
 //   sphere_rejects, box_tests, triangle_tests  per check (nncd's fcl): node
 //                pairs set apart by their spheres, FCL box tests, FCL
 //                triangle tests
+//   field_lookups  clearance-field lookups per check (nncd's fcl)
 //   mismatches   poses of the pool on which the checker and the peer disagree
 //   n_cd_in_lp   CD calls per motion (LP)
 
@@ -117,6 +120,11 @@ const Workload& workload(const std::string& spec) {
 std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::string& name) {
   if (name == "omplapp_fcl") return std::make_unique<peers::OmplAppFclChecker>(*problem.scene);
   if (name == "hypercube") return problem.make_checker();
+  if (name == "fcl_nofield") {  // the traversal alone: what the clearance test adds or costs
+    CheckerOptions options;
+    options.clearance_field = false;
+    return problem.make_checker(CheckerKind::kFcl, options);
+  }
   return problem.make_checker(parse_checker_kind(name));
 }
 
@@ -159,24 +167,28 @@ void run_cd(benchmark::State& state, const std::string& spec, const std::string&
     benchmark::DoNotOptimize(checker.valid(&w.poses[(i % kPosePool) * n]));
     ++i;
   }
-  // Counters from the whole pool, untimed; answers compared with the peer
-  // (with FCL's own answer on the hypercube, which has no FCL peer).
+  // Counters from the whole pool, untimed, on a fresh checker: what a
+  // checker learns as it runs (the clearance gate, the last contact and
+  // front) depends on how many timed iterations came first, and the
+  // counters must not. Answers compared with the peer (with FCL's own
+  // answer on the hypercube, which has no FCL peer).
   std::unique_ptr<Checker> peer =
       w.problem.hypercube ? nullptr : std::make_unique<peers::OmplAppFclChecker>(*w.problem.scene);
-  checker.reset_stats();
+  std::unique_ptr<Checker> counted = make_bench_checker(w.problem, name);
   int valid = 0, mismatches = 0;
   for (int p = 0; p < kPosePool; ++p) {
-    const bool answer = checker.valid(&w.poses[p * n]);
+    const bool answer = counted->valid(&w.poses[p * n]);
     valid += answer;
     if (peer) mismatches += answer != peer->valid(&w.poses[p * n]);
   }
   state.counters["valid"] = double(valid) / kPosePool;
-  state.counters["narrow_phase"] = double(checker.stats().narrow_phase) / kPosePool;
-  state.counters["cleared"] = double(checker.stats().certified_free) / kPosePool;
-  state.counters["proven_contact"] = double(checker.stats().certified_contact) / kPosePool;
-  state.counters["sphere_rejects"] = double(checker.stats().sphere_rejects) / kPosePool;
-  state.counters["box_tests"] = double(checker.stats().box_tests) / kPosePool;
-  state.counters["triangle_tests"] = double(checker.stats().triangle_tests) / kPosePool;
+  state.counters["narrow_phase"] = double(counted->stats().narrow_phase) / kPosePool;
+  state.counters["cleared"] = double(counted->stats().certified_free) / kPosePool;
+  state.counters["proven_contact"] = double(counted->stats().certified_contact) / kPosePool;
+  state.counters["field_lookups"] = double(counted->stats().field_lookups) / kPosePool;
+  state.counters["sphere_rejects"] = double(counted->stats().sphere_rejects) / kPosePool;
+  state.counters["box_tests"] = double(counted->stats().box_tests) / kPosePool;
+  state.counters["triangle_tests"] = double(counted->stats().triangle_tests) / kPosePool;
   state.counters["mismatches"] = mismatches;
   state.counters["n_cd"] = 1;
 }
@@ -192,11 +204,17 @@ void run_lp(benchmark::State& state, const std::string& spec, const std::string&
       const std::size_t m = (i++ % kMotionPool) * n;
       benchmark::DoNotOptimize(lp.valid_motion(&w.motion_starts[m], &w.motion_ends[m]));
     }
-    lp.reset_stats();
+    // Counted on a fresh checker, as in run_cd.
+    std::unique_ptr<Checker> counted = make_bench_checker(w.problem, name);
+    DiscreteMotionValidator counting(space, *counted, spacing);
     int valid = 0;
-    for (int m = 0; m < kMotionPool; ++m) valid += lp.valid_motion(&w.motion_starts[m * n], &w.motion_ends[m * n]);
+    for (int m = 0; m < kMotionPool; ++m)
+      valid += counting.valid_motion(&w.motion_starts[m * n], &w.motion_ends[m * n]);
     state.counters["valid"] = double(valid) / kMotionPool;
-    state.counters["n_cd_in_lp"] = double(lp.stats().total_cd_calls()) / kMotionPool;
+    state.counters["n_cd_in_lp"] = double(counting.stats().total_cd_calls()) / kMotionPool;
+    state.counters["cleared"] = double(counted->stats().certified_free) / kMotionPool;
+    state.counters["field_lookups"] = double(counted->stats().field_lookups) / kMotionPool;
+    state.counters["box_tests"] = double(counted->stats().box_tests) / kMotionPool;
     state.counters["n_lp"] = 1;
   });
 }
@@ -233,6 +251,11 @@ const bool registered = [] {
     const std::string m = std::to_string(problem.triangle_count());
     for (const std::string& checker : checkers_for(problem))
       add("CD/" + canonical + "/" + checker + "/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, checker); });
+    if (!problem.hypercube) {
+      add("CD/" + canonical + "/fcl_nofield/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, "fcl_nofield"); });
+      add("LP/" + canonical + "/fcl_nofield/res_milli:10",
+          [=](benchmark::State& s) { run_lp(s, canonical, "fcl_nofield", MotionSpacing::resolution(0.01)); });
+    }
     if (!problem.hypercube)
       for (const std::string checker : {"fcl", "omplapp_fcl"})
         add_guarded("CDSetup/" + canonical + "/" + checker,

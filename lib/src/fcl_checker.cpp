@@ -202,7 +202,15 @@ class FclImpl final : public FclChecker::Impl {
     if (use_field_ && gates_[r].open()) {
       std::uint64_t lookups = 0;
       verdict = against_field(r, lookups);
-      gates_[r].tested(lookups, verdict != Verdict::kUnknown);
+      stats.field_lookups += lookups;
+      if (gates_[r].tested(lookups, verdict != Verdict::kUnknown)) {
+        // What the traversal would have cost here, for the gate only: it
+        // gives the field's answer (both are exact) and counts nowhere else.
+        CheckStats unseen;
+        detail::TraversalCounts counts;
+        in_contact(r, -1, margin_, unseen, counts);
+        gates_[r].measured(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
+      }
     }
     if (verdict == Verdict::kFree) {
       ++stats.certified_free;
@@ -214,9 +222,7 @@ class FclImpl final : public FclChecker::Impl {
     }
     ++stats.narrow_phase;
     detail::TraversalCounts counts;
-    const bool touch = in_contact(r, -1, margin_, stats, counts);
-    gates_[r].traversed(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
-    return touch;
+    return in_contact(r, -1, margin_, stats, counts);
   }
 
   enum class Verdict { kFree, kContact, kUnknown };

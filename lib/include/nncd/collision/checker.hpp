@@ -20,6 +20,7 @@ struct CheckStats {
   std::uint64_t narrow_phase = 0;       // exact geometric tests run (FCL, GJK, SAT, ...)
   std::uint64_t certified_free = 0;     // bodies cleared without a narrow phase
   std::uint64_t certified_contact = 0;  // contacts proven without a narrow phase
+  std::uint64_t field_lookups = 0;      // clearance-field lookups of the clearance tests (FCL)
   std::uint64_t sphere_rejects = 0;     // bounding-volume pairs set apart by their spheres alone (FCL)
   std::uint64_t box_tests = 0;          // bounding-box pair tests inside the narrow phases (FCL)
   std::uint64_t triangle_tests = 0;     // triangle pair tests inside the narrow phases (FCL)
