@@ -189,8 +189,7 @@ class FclImpl final : public FclChecker::Impl {
         [&](int i, int j) {
           if (trees_apart(i, j)) return false;
           ++stats.narrow_phase;
-          detail::TraversalCounts counts;
-          return in_contact(i, j, 2.0 * margin_, stats, counts);
+          return counted_contact(i, j, 2.0 * margin_, stats);
         });
   }
 
@@ -206,9 +205,8 @@ class FclImpl final : public FclChecker::Impl {
       if (gates_[r].tested(lookups, verdict != Verdict::kUnknown)) {
         // What the traversal would have cost here, for the gate only: it
         // gives the field's answer (both are exact) and counts nowhere else.
-        CheckStats unseen;
         detail::TraversalCounts counts;
-        in_contact(r, -1, margin_, unseen, counts);
+        in_contact(r, -1, margin_, counts);
         gates_[r].measured(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
       }
     }
@@ -221,8 +219,7 @@ class FclImpl final : public FclChecker::Impl {
       return true;
     }
     ++stats.narrow_phase;
-    detail::TraversalCounts counts;
-    return in_contact(r, -1, margin_, stats, counts);
+    return counted_contact(r, -1, margin_, stats);
   }
 
   enum class Verdict { kFree, kContact, kUnknown };
@@ -367,18 +364,24 @@ class FclImpl final : public FclChecker::Impl {
 
   // Robot i against robot j (j >= 0) or against the world (j < 0): FCL's
   // answer, and with margin > 0 FCL's distance against it.
-  bool in_contact(int i, int j, double margin, CheckStats& stats, detail::TraversalCounts& counts) {
+  // in_contact() with its traversal's counts added to the checker's.
+  bool counted_contact(int i, int j, double margin, CheckStats& stats) {
+    detail::TraversalCounts counts;
+    const bool touch = in_contact(i, j, margin, counts);
+    stats.sphere_rejects += counts.sphere_rejects;
+    stats.box_tests += counts.box_tests;
+    stats.triangle_tests += counts.triangle_tests;
+    return touch;
+  }
+
+  bool in_contact(int i, int j, double margin, detail::TraversalCounts& counts) {
     const Model& a = *robots_[i];
     const Model& b = j < 0 ? *world_ : *robots_[j];
     const Eigen::Isometry3d& ta = poses_[i];
     const Eigen::Isometry3d& tb = j < 0 ? kIdentity : poses_[j];
     if constexpr (kOriented) {
       detail::ObbCollider& collider = j < 0 ? world_colliders_[i] : pair_colliders_[i][j - i - 1];
-      const bool touch = collider.collide(ta, tb, counts);
-      stats.sphere_rejects += counts.sphere_rejects;
-      stats.box_tests += counts.box_tests;
-      stats.triangle_tests += counts.triangle_tests;
-      if (touch) return true;
+      if (collider.collide(ta, tb, counts)) return true;
     } else {
       result_.clear();
       if constexpr (std::is_void_v<CollisionNode>) {
