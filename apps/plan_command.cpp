@@ -99,7 +99,7 @@ PlannerResult run_named(const std::string& planner, const S& space, const Proble
 
 struct PlanArgs {
   ProblemArgs problem;
-  std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl";
+  std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl", new_state_check;
   long long n = 1000, iterations = -1;
   bool n_given = false, inflate = false;
   double eta = 1.0, res = -1.0, step = -1.0, time_limit = 0.0, range = 0.0;
@@ -154,8 +154,9 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   if (args.iterations >= 0 && args.n_given)
     throw InputError("give at most one of --n, --iterations (for " + args.planner + " they are the same)");
   const long long n = args.iterations >= 0 ? args.iterations : args.n;
-  if (n < 1) throw InputError(args.iterations >= 0 ? "--iterations: expected a positive number"
-                                                   : "--n: expected a positive number of samples");
+  if (n < 1)
+    throw InputError(args.iterations >= 0 ? "--iterations: expected a positive number"
+                                          : "--n: expected a positive number of samples");
   const Problem problem = args.problem.load();
   PlannerOptions options;
   options.samples = static_cast<std::size_t>(n);
@@ -163,10 +164,14 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   options.connection = parse_connection(args.connect);
   options.eta = args.eta;
   options.range = args.range;
+  if (!args.new_state_check.empty()) {
+    if (!tree) throw InputError("--new-state-check applies to rrt_star and lbt_rrt, not " + args.planner);
+    options.new_state_check = parse_new_state_check(args.new_state_check);
+  }
   options.seed = args.seed;
   options.time_limit_s = args.time_limit;
-  options.spacing = args.step >= 0.0 ? MotionSpacing::step(args.step)
-                                     : MotionSpacing::resolution(args.res >= 0.0 ? args.res : 0.01);
+  options.spacing =
+      args.step >= 0.0 ? MotionSpacing::step(args.step) : MotionSpacing::resolution(args.res >= 0.0 ? args.res : 0.01);
   if (!(options.spacing.value > 0.0)) throw InputError("--res/--step: expected a positive spacing");
   CheckerOptions checker_options;
   if (args.inflate) checker_options.margin = problem_inflation_margin(problem, options.spacing);
@@ -210,6 +215,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["cost"] = result.solved ? nlohmann::json(result.cost) : nlohmann::json(nullptr);
     json["path"] = result.path;
     json["connect"] = connection_name(options.connection);
+    if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
     json["nn_backend"] = args.nn;
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;
@@ -239,6 +245,9 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--range", args->range,
                   "rrt_star / lbt_rrt: the longest extension, a C-space distance (default: 0.2 x extent, as OMPL)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--new-state-check", args->new_state_check,
+                  "rrt_star / lbt_rrt: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
+                  "or separate (a CD call on it before LP-A)");
   cmd->add_option("--nn", args->nn, "NN backend: kd_tree (default), gnat, cgal_kd, linear, random_grid");
   cmd->add_option("--checker", args->checker, "fcl (default), box, ccd_gjk or ccd_mpr");
   cmd->add_option("--seed", args->seed, "random seed (default 1)");

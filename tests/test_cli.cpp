@@ -3,10 +3,11 @@
 
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 
@@ -130,8 +131,8 @@ std::string write_temp(const std::string& name, const std::string& text) {
 
 TEST(CliNn, EveryBackendGivesTheSameAnswer) {
   // Angles across the seam, a duplicate state, a comment and a blank line.
-  const std::string data = write_temp("nn_se2.csv",
-                                      "# x, y, theta\n0,0,3.1\n0,0,-3.1\n\n1,1,0\n0.1,0,0  # near the origin\n0,0,3.1\n");
+  const std::string data =
+      write_temp("nn_se2.csv", "# x, y, theta\n0,0,3.1\n0,0,-3.1\n\n1,1,0\n0.1,0,0  # near the origin\n0,0,3.1\n");
   std::string reference;
   for (const char* backend : {"linear", "kd_tree", "gnat", "cgal_kd"}) {
     const CliResult r =
@@ -174,7 +175,8 @@ TEST(CliNn, BadInputNamesTheFileAndLine) {
   const std::string quat = write_temp("bad_quat.csv", "0,0,0,1\n0,0,0,1.01\n");
   const std::string good = write_temp("good.csv", "0,0,0\n");
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"nn", "--space", "SE2", "--data", arity, "--nearest"}, "bad_arity.csv:2: expected 3 numbers per state, found 2"},
+      {{"nn", "--space", "SE2", "--data", arity, "--nearest"},
+       "bad_arity.csv:2: expected 3 numbers per state, found 2"},
       {{"nn", "--space", "SE2", "--data", nan, "--nearest"}, "bad_nan.csv:2: expected a finite number"},
       {{"nn", "--space", "SE2", "--data", text, "--nearest"}, "bad_text.csv:1: expected a finite number as value 3"},
       {{"nn", "--space", "SE2", "--data", trailing, "--nearest"}, "bad_trailing.csv:1:"},
@@ -337,12 +339,14 @@ TEST(CliPlan, PrintsTheDocumentedJson) {
   EXPECT_GT(counts["lp"].get<long>(), 0);
   EXPECT_GT(json["radius"].get<double>(), 0.0);
   EXPECT_GT(json["clock_overhead_ns"].get<double>(), 0.0);
-  EXPECT_NEAR(json["chi"].get<double>(),
-              (json["time_s"]["nn"].get<double>() + json["time_s"]["knn"].get<double>() +
-               json["time_s"]["rnn"].get<double>()) / json["time_s"]["cd"].get<double>(), 1e-9);
+  EXPECT_NEAR(
+      json["chi"].get<double>(),
+      (json["time_s"]["nn"].get<double>() + json["time_s"]["knn"].get<double>() + json["time_s"]["rnn"].get<double>()) /
+          json["time_s"]["cd"].get<double>(),
+      1e-9);
 
-  const CliResult lazy = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "hypercube:d=2,mu=0.25", "--n",
-                              "500", "--connect", "knn"});
+  const CliResult lazy = run(
+      {"plan", "--planner", "lazy_sprm_star", "--scenario", "hypercube:d=2,mu=0.25", "--n", "500", "--connect", "knn"});
   ASSERT_EQ(lazy.code, 0) << lazy.err;
   const auto lazy_json = nlohmann::json::parse(lazy.out);
   EXPECT_TRUE(lazy_json["solved"].get<bool>());
@@ -380,6 +384,32 @@ TEST(CliPlan, EveryPlannerWithEveryConnectionScheme) {
     }
 }
 
+// In motion (the default, OMPL's order), every steered state is one LP-A
+// and its check is inside LP: CD outside LP is start and goal alone.
+// Separate: one CD call more per state, the same tree.
+TEST(CliPlan, NewStateCheckIsRecordedAndCountedAsOmpl) {
+  std::map<std::string, nlohmann::json> runs;
+  for (const char* check : {"", "in-motion", "separate"}) {
+    std::vector<std::string> args = {"plan", "--planner", "rrt_star", "--scenario", "hypercube:d=4,mu=0.25",
+                                     "--n",  "500"};
+    if (*check) args.insert(args.end(), {"--new-state-check", check});
+    const CliResult r = run(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    runs[check] = nlohmann::json::parse(r.out);
+  }
+  EXPECT_EQ(runs[""]["new_state_check"], "in-motion");
+  EXPECT_EQ(runs["separate"]["new_state_check"], "separate");
+  EXPECT_EQ(runs[""]["counts"], runs["in-motion"]["counts"]);
+  const auto& in_motion = runs["in-motion"]["counts"];
+  const auto& separate = runs["separate"]["counts"];
+  EXPECT_EQ(in_motion["cd"].get<long>() - in_motion["cd_in_lp"].get<long>(), 2);
+  EXPECT_GT(separate["cd"].get<long>() - separate["cd_in_lp"].get<long>(), 2);
+  EXPECT_GT(in_motion["lp_a"].get<long>(), separate["lp_a"].get<long>());
+  EXPECT_LT(in_motion["cd"].get<long>(), separate["cd"].get<long>());
+  EXPECT_EQ(runs["in-motion"]["path"], runs["separate"]["path"]);
+  EXPECT_EQ(runs["in-motion"]["cost"], runs["separate"]["cost"]);
+}
+
 TEST(CliPlan, BadArgumentsExitTwo) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"plan", "--planner", "prm", "--scenario", "grid3d"}, "'prm' is not available"},
@@ -390,6 +420,9 @@ TEST(CliPlan, BadArgumentsExitTwo) {
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--res", "0.01", "--step", "0.1"}, "--step"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "octree"}, "octree"},
       {{"plan", "--planner", "sprm_star"}, "exactly one of"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--new-state-check", "separate"},
+       "rrt_star and lbt_rrt"},
+      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--new-state-check", "before"}, "'before'"},
   };
   for (const auto& [args, needle] : cases) {
     const CliResult r = run(args);
@@ -443,9 +476,15 @@ class CliMerge : public ::testing::Test {
     if (k == 3) {
       j["error"] = "nncd plan: exit 1";
     } else {
-      j["result"] = {{"planner", "sprm_star"}, {"solved", k != 2}, {"cost", k != 2 ? nlohmann::json(1.5 + k) : nullptr},
-                     {"path", {{0.0, 0.0}, {1.0, 1.0}}}, {"vertices", 12}, {"edges", 30}, {"chi", 0.25},
-                     {"time_s", {{"nn", 0.01}, {"cd", 0.04}, {"total", 0.1}}}, {"counts", {{"nn", 5}, {"cd", 50}}}};
+      j["result"] = {{"planner", "sprm_star"},
+                     {"solved", k != 2},
+                     {"cost", k != 2 ? nlohmann::json(1.5 + k) : nullptr},
+                     {"path", {{0.0, 0.0}, {1.0, 1.0}}},
+                     {"vertices", 12},
+                     {"edges", 30},
+                     {"chi", 0.25},
+                     {"time_s", {{"nn", 0.01}, {"cd", 0.04}, {"total", 0.1}}},
+                     {"counts", {{"nn", 5}, {"cd", 50}}}};
     }
     return j.dump();
   }
@@ -544,7 +583,8 @@ TEST_F(CliMerge, BadInputNamesTheFileAndLine) {
     const CliResult r = run(args);
     EXPECT_EQ(r.code, 2) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    for (const std::string& needle : needles) EXPECT_NE(r.err.find(needle), std::string::npos) << needle << ": " << r.err;
+    for (const std::string& needle : needles)
+      EXPECT_NE(r.err.find(needle), std::string::npos) << needle << ": " << r.err;
   }
   EXPECT_FALSE(fs::exists(path("m.jsonl")));
 }
@@ -568,7 +608,8 @@ TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
   const CliResult r = run({"merge", "--out", path("m.jsonl"), "--ompl-log", path("logs"), a});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string log = read(path("logs/fig4_cubicles.log"));
-  EXPECT_EQ(log.rfind("OMPL version 1.5.2\nExperiment fig4_cubicles\n0 experiment properties\nRunning on box0\n", 0), 0u)
+  EXPECT_EQ(log.rfind("OMPL version 1.5.2\nExperiment fig4_cubicles\n0 experiment properties\nRunning on box0\n", 0),
+            0u)
       << log;
   EXPECT_NE(log.find("\n2 planners\nnncd_lazy\n"), std::string::npos) << log;
   // The error job is a crashed, unsolved run with no time.

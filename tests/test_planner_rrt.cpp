@@ -38,11 +38,9 @@
 
 namespace nncd {
 
-
 namespace {
 
 using namespace testing_planners;
-
 
 enum class Planner { kRrtStar, kLbtRrt };
 
@@ -265,12 +263,14 @@ std::map<std::vector<double>, Id> ids_of(const std::vector<std::vector<double>>&
   return ids;
 }
 
-// Replays the calls as iterations: CD on a steered state s; if valid, LP-A
-// from a tree state (within range) to s; if valid, s becomes the next
-// vertex, after more LP-A to s from tree states (RRT*'s parent candidates;
-// none for LBT-RRT) and before LP-B between tree states (RRT*: from s).
+// Replays the calls as iterations: LP-A from a tree state (within range) to
+// a steered state s, which checks s first (kInMotion; with kSeparate, a CD
+// call on s first and LP-A only when it is valid); if valid, s becomes the
+// next vertex, after more LP-A to s from tree states (RRT*'s parent
+// candidates; none for LBT-RRT) and before LP-B between tree states (RRT*:
+// from s).
 template <class S>
-void expect_call_structure(const S& space, Planner planner, const TreeRun& run, double range) {
+void expect_call_structure(const S& space, Planner planner, const TreeRun& run, double range, NewStateCheck check) {
   const auto& ev = run.events;
   ASSERT_GE(ev.size(), 2u);
   ASSERT_FALSE(ev[0].lp);
@@ -281,54 +281,58 @@ void expect_call_structure(const S& space, Planner planner, const TreeRun& run, 
     const auto it = ids.find(s);
     return it != ids.end() && it->second < size;
   };
+  const bool separate = check == NewStateCheck::kSeparate;
   std::size_t pos = 2, steered = 0, added = 0;
   while (pos < ev.size()) {
-    const Event& cd = ev[pos++];
-    ASSERT_FALSE(cd.lp) << "event " << pos - 1 << ": an iteration starts with CD";
     ++steered;
-    if (!cd.answer) continue;
-    ASSERT_LT(pos, ev.size());
+    if (separate) {
+      const Event& cd = ev[pos++];
+      ASSERT_FALSE(cd.lp) << "event " << pos - 1 << ": an iteration starts with CD";
+      if (!cd.answer) continue;
+      ASSERT_LT(pos, ev.size());
+      ASSERT_EQ(ev[pos].b, cd.a) << "LP-A extends to the state CD checked";
+    }
     const Event& ext = ev[pos++];
-    ASSERT_TRUE(ext.lp && ext.label == MotionLabel::kA) << "event " << pos - 1 << ": LP-A extends after CD";
-    ASSERT_EQ(ext.b, cd.a);
+    ASSERT_TRUE(ext.lp && ext.label == MotionLabel::kA) << "event " << pos - 1 << ": an iteration's LP-A extends";
+    const std::vector<double>& s = ext.b;
     ASSERT_TRUE(stored_before(ext.a, ext.store_size)) << "the extension starts at a tree vertex";
     EXPECT_FALSE(ext.in_graph);
     EXPECT_LE(space.distance(ext.a.data(), ext.b.data()), range * (1 + 1e-12)) << "steered beyond the range";
     if (!ext.answer) continue;
     const std::size_t id = ext.store_size;  // the id the new vertex gets
     ASSERT_LT(id, run.states.size());
-    EXPECT_EQ(run.states[id], cd.a) << "the extended state is the next vertex";
+    EXPECT_EQ(run.states[id], s) << "the extended state is the next vertex";
     ++added;
-    // RRT*'s parent candidates: checked until the first valid one.
+    // RRT*'s parent candidates, before the insertion: checked until the
+    // first valid one. (The next iteration's extension comes after it.)
     std::set<std::vector<double>> rejected;
-    for (; pos < ev.size() && ev[pos].lp && ev[pos].label == MotionLabel::kA; ++pos) {
+    for (; pos < ev.size() && ev[pos].lp && ev[pos].label == MotionLabel::kA && ev[pos].store_size == id; ++pos) {
       EXPECT_EQ(planner, Planner::kRrtStar) << "LBT-RRT has no LP-A but the extension";
-      EXPECT_EQ(ev[pos].b, cd.a);
-      EXPECT_EQ(ev[pos].store_size, id) << "LP-A precedes insertion";
+      EXPECT_EQ(ev[pos].b, s);
       EXPECT_TRUE(stored_before(ev[pos].a, id));
       if (ev[pos].answer) {
-        const bool last = pos + 1 == ev.size() || !ev[pos + 1].lp || ev[pos + 1].label != MotionLabel::kA;
+        const bool last = pos + 1 == ev.size() || !ev[pos + 1].lp || ev[pos + 1].label != MotionLabel::kA ||
+                          ev[pos + 1].store_size != id;
         EXPECT_TRUE(last) << "a parent candidate checked after a valid one";
       } else {
         rejected.insert(ev[pos].a);
       }
     }
     std::set<std::vector<double>> rewired;
-    for (; pos < ev.size() && ev[pos].lp; ++pos) {
+    for (; pos < ev.size() && ev[pos].lp && ev[pos].label == MotionLabel::kB; ++pos) {
       const Event& e = ev[pos];
-      ASSERT_EQ(e.label, MotionLabel::kB);
       EXPECT_EQ(e.store_size, id + 1) << "LP-B only after the vertex is in the tree";
       EXPECT_TRUE(stored_before(e.a, id + 1));
       EXPECT_TRUE(stored_before(e.b, id + 1));
       EXPECT_FALSE(e.in_graph) << "LP inside a graph section";
       if (planner == Planner::kRrtStar) {
-        EXPECT_EQ(e.a, cd.a) << "RRT* rewires from the new vertex";
+        EXPECT_EQ(e.a, s) << "RRT* rewires from the new vertex";
         EXPECT_TRUE(rewired.insert(e.b).second) << "a neighbour rewired twice";
         EXPECT_FALSE(rejected.count(e.b)) << "LP-B on an edge LP-A found invalid (OMPL's validity cache)";
       }
     }
   }
-  EXPECT_EQ(run.count(false), steered + 2);
+  EXPECT_EQ(run.count(false), separate ? steered + 2 : 2) << "CD outside LP: start, goal (kSeparate: each steer)";
   EXPECT_EQ(added + 1, run.states.size());
 }
 
@@ -385,49 +389,53 @@ class TreeCalls : public testing::TestWithParam<std::tuple<Planner, Connection>>
 
 TEST_P(TreeCalls, FollowTheAlgorithmAndTheTreesAreConsistent) {
   const auto [planner, connection] = GetParam();
-  for (const char* spec : {"hypercube:d=4,mu=0.25", "grid3d:cells=1"}) {
-    SCOPED_TRACE(spec);
-    const Problem problem = make_scenario(spec);
-    const PlannerOptions options = tree_options(800, connection, 3);
-    const TreeRun run = run_planner(planner, problem, options);
-    with_problem_space(problem, [&](const auto& space) {
-      expect_call_structure(space, planner, run, tree_range(space, options));
-      expect_rrt_star_tree(space, run);  // T_apx is such a tree too
-    });
-    // grid3d's corridors are too narrow for a tree of this size to cross
-    // (CD accepts ~1% of steered states): its calls and trees are checked,
-    // not its solution.
-    const bool solvable = std::string(spec).starts_with("hypercube");
-    if (solvable) {
-      ASSERT_TRUE(run.result.solved);
-      ASSERT_NE(run.goal_vertex, kNoTreeVertex);
-      EXPECT_EQ(run.result.cost, run.cost[run.goal_vertex]);
-    }
-    const std::uint64_t valid_lp_b = static_cast<std::uint64_t>(std::count_if(
-        run.events.begin(), run.events.end(), [](const Event& e) { return e.lp && e.label == MotionLabel::kB && e.answer; }));
-    if (planner == Planner::kRrtStar) {
-      EXPECT_EQ(static_cast<std::uint64_t>(run.graph_calls), valid_lp_b) << "one graph call per rewire";
+  for (const char* spec : {"hypercube:d=4,mu=0.25", "grid3d:cells=1"})
+    for (const NewStateCheck check : {NewStateCheck::kInMotion, NewStateCheck::kSeparate}) {
+      SCOPED_TRACE(std::string(spec) + " " + new_state_check_name(check));
+      const Problem problem = make_scenario(spec);
+      PlannerOptions options = tree_options(800, connection, 3);
+      options.new_state_check = check;
+      const TreeRun run = run_planner(planner, problem, options);
+      with_problem_space(problem, [&](const auto& space) {
+        expect_call_structure(space, planner, run, tree_range(space, options), check);
+        expect_rrt_star_tree(space, run);  // T_apx is such a tree too
+      });
+      // grid3d's corridors are too narrow for a tree of this size to cross
+      // (CD accepts ~1% of steered states): its calls and trees are checked,
+      // not its solution.
+      const bool solvable = std::string(spec).starts_with("hypercube");
       if (solvable) {
-        EXPECT_GT(valid_lp_b, 0u);
+        ASSERT_TRUE(run.result.solved);
+        ASSERT_NE(run.goal_vertex, kNoTreeVertex);
+        EXPECT_EQ(run.result.cost, run.cost[run.goal_vertex]);
       }
-    } else {
-      // G_lb: lb is the shortest path from scratch, lb <= apx <= (1 + eps) lb
-      // everywhere, the goal's path included.
-      const std::vector<double> lb = dijkstra(run.states.size(), run.lb_edges);
-      ASSERT_EQ(run.lb.size(), lb.size());
-      const double factor = 1.0 + options.epsilon;
-      for (std::size_t v = 0; v < lb.size(); ++v) {
-        EXPECT_NEAR(run.lb[v], lb[v], 1e-9 * std::max(1.0, lb[v])) << "vertex " << v;
-        EXPECT_LE(run.lb[v], run.cost[v] * (1 + 1e-12));
-        EXPECT_LE(run.cost[v], factor * run.lb[v] * (1 + 1e-12)) << "vertex " << v << " inconsistent";
-      }
-      EXPECT_GE(run.lb_edges.size(), run.states.size() - 1);
-      if (solvable) {
-        EXPECT_LE(run.result.cost, factor * run.lb[run.goal_vertex] * (1 + 1e-12));
-        EXPECT_GT(run.count(true, MotionLabel::kB), 0u);
+      const std::uint64_t valid_lp_b =
+          static_cast<std::uint64_t>(std::count_if(run.events.begin(), run.events.end(), [](const Event& e) {
+            return e.lp && e.label == MotionLabel::kB && e.answer;
+          }));
+      if (planner == Planner::kRrtStar) {
+        EXPECT_EQ(static_cast<std::uint64_t>(run.graph_calls), valid_lp_b) << "one graph call per rewire";
+        if (solvable) {
+          EXPECT_GT(valid_lp_b, 0u);
+        }
+      } else {
+        // G_lb: lb is the shortest path from scratch, lb <= apx <= (1 + eps) lb
+        // everywhere, the goal's path included.
+        const std::vector<double> lb = dijkstra(run.states.size(), run.lb_edges);
+        ASSERT_EQ(run.lb.size(), lb.size());
+        const double factor = 1.0 + options.epsilon;
+        for (std::size_t v = 0; v < lb.size(); ++v) {
+          EXPECT_NEAR(run.lb[v], lb[v], 1e-9 * std::max(1.0, lb[v])) << "vertex " << v;
+          EXPECT_LE(run.lb[v], run.cost[v] * (1 + 1e-12));
+          EXPECT_LE(run.cost[v], factor * run.lb[v] * (1 + 1e-12)) << "vertex " << v << " inconsistent";
+        }
+        EXPECT_GE(run.lb_edges.size(), run.states.size() - 1);
+        if (solvable) {
+          EXPECT_LE(run.result.cost, factor * run.lb[run.goal_vertex] * (1 + 1e-12));
+          EXPECT_GT(run.count(true, MotionLabel::kB), 0u);
+        }
       }
     }
-  }
 }
 
 INSTANTIATE_TEST_SUITE_P(All, TreeCalls, testing::Combine(kPlanners, kConnections),
@@ -450,8 +458,7 @@ TEST(LbtRrt, EpsilonBoundsTheApproximation) {
     options.epsilon = epsilon;
     const TreeRun run = run_planner(Planner::kLbtRrt, problem, options);
     ASSERT_TRUE(run.result.solved);
-    for (std::size_t v = 0; v < run.lb.size(); ++v)
-      EXPECT_LE(run.cost[v], (1 + epsilon) * run.lb[v] * (1 + 1e-12));
+    for (std::size_t v = 0; v < run.lb.size(); ++v) EXPECT_LE(run.cost[v], (1 + epsilon) * run.lb[v] * (1 + 1e-12));
     const std::uint64_t lp_b = run.count(true, MotionLabel::kB);
     EXPECT_GE(lp_b, previous_lp_b);
     previous_lp_b = lp_b;
@@ -482,6 +489,35 @@ TEST(Tree, SameSeedSamePathOtherSeedOtherPath) {
       EXPECT_EQ(a.result.path, g.result.path);
       EXPECT_EQ(a.states, g.states);
     }
+}
+
+// Where the steered state is checked changes the calls, never the tree: CD
+// and LP-A give the same answer on it.
+TEST(Tree, NewStateCheckChangesCallsNotTheTree) {
+  for (const Planner planner : {Planner::kRrtStar, Planner::kLbtRrt}) {
+    SCOPED_TRACE(planner_name(planner));
+    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
+    PlannerOptions options = tree_options(600, Connection::kRadius, 5);
+    options.new_state_check = NewStateCheck::kSeparate;
+    const TreeRun separate = run_planner(planner, problem, options);
+    options.new_state_check = NewStateCheck::kInMotion;
+    const TreeRun in_motion = run_planner(planner, problem, options);
+    ASSERT_TRUE(in_motion.result.solved);
+    EXPECT_EQ(in_motion.states, separate.states);
+    EXPECT_EQ(in_motion.parent, separate.parent);
+    EXPECT_EQ(in_motion.result.path, separate.result.path);
+    EXPECT_EQ(in_motion.result.cost, separate.result.cost);
+    // In motion: no CD but start and goal outside LP; one LP-A more for
+    // every steered state CD found invalid.
+    const std::uint64_t steered = separate.count(false) - 2;
+    EXPECT_EQ(in_motion.count(false), 2u);
+    EXPECT_GT(steered, 0u);
+    const std::uint64_t cd_invalid = static_cast<std::uint64_t>(std::count_if(
+        separate.events.begin() + 2, separate.events.end(), [](const Event& e) { return !e.lp && !e.answer; }));
+    EXPECT_EQ(in_motion.count(true, MotionLabel::kA), separate.count(true, MotionLabel::kA) + cd_invalid);
+  }
+  EXPECT_THROW(parse_new_state_check("before"), InputError);
+  EXPECT_EQ(parse_new_state_check(new_state_check_name(NewStateCheck::kSeparate)), NewStateCheck::kSeparate);
 }
 
 TEST(Tree, IterationsDefaultToSamples) {
@@ -563,10 +599,9 @@ TEST(Tree, RadiusIsTheVolumeModulesRnClampedToTheRange) {
           const ConnectionRadius at_max = connection_radius(space.atoms(), 301, options.eta);
           const bool projects = at_max.heuristic_applies && at_max.heuristic_r_n > at_max.r_n;
           if (projects) ++projected;
-          const double r_h = projects
-                                 ? radius_rn(at_max.effective_dimension, at_max.effective_measure,
-                                             at_max.effective_unit_ball_volume, options.eta, n_h)
-                                 : connection_radius(space.atoms(), n_h, options.eta).r_n;
+          const double r_h = projects ? radius_rn(at_max.effective_dimension, at_max.effective_measure,
+                                                  at_max.effective_unit_ball_volume, options.eta, n_h)
+                                      : connection_radius(space.atoms(), n_h, options.eta).r_n;
           EXPECT_EQ(heuristic.result.radius, std::min(r_h, step));
 
           options.connection = Connection::kKNearest;
@@ -630,7 +665,7 @@ TEST(Tree, BadInputsThrow) {
 
 TEST(CostTree, ReparentPropagatesToTheWholeSubtree) {
   CostTree tree;
-  tree.add_root();                    // 0
+  tree.add_root();                              // 0
   const TreeVertex a = tree.add_child(0, 5.0);  // 1: 5
   const TreeVertex b = tree.add_child(a, 1.0);  // 2: 6
   const TreeVertex c = tree.add_child(b, 2.0);  // 3: 8

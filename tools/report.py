@@ -435,6 +435,23 @@ def paper_table(caption, headers, rows):
     return f"*{caption}*\n\n" + table(headers, rows)
 
 
+def new_state_check(points):
+    """How the runs' rrt_star checked the state it steered to ("in-motion",
+    OMPL's order, or "separate"); runs from before the option were separate."""
+    orders = {r.get("new_state_check", "separate") for p in points for r in p.runs}
+    return orders.pop() if len(orders) == 1 else "mixed"
+
+
+def lpa_order_note(points):
+    """Why #LP-A is or is not N, from the runs' own order."""
+    order = new_state_check(points)
+    if order == "in-motion":
+        return ("our rrt_star checks the new state inside LP-A, as OMPL's DiscreteMotionValidator does inside "
+                "checkMotion, so every iteration that steered is an LP-A call")
+    return ("these runs checked the new state by CD outside LP (`--new-state-check separate`) and called LP-A "
+            "only when it was valid, whereas OMPL's DiscreteMotionValidator checks it inside checkMotion")
+
+
 def mean_vertices(p):
     return p.mean(lambda r: r["vertices"])
 
@@ -553,10 +570,8 @@ def section_rrt_d(study, figures, exp, anchor, suffix, scene):
             f"{'increases' if slope_up else 'does not increase'} with N "
             f"({', '.join(fmt(s) for s in slopes) or DASH} per dimension). "
             f"{verdict(None if tr_big.pairs < 3 else tr_big.sign == 1 and slope_up)} " + why_tree +
-            f"Our #LP-A is {fmt(100 * lpa_share, 2)}% of N where the paper's equals N: our rrt_star checks the new "
-            "state by CD outside LP and calls LP-A only when that state is valid, whereas OMPL's "
-            "DiscreteMotionValidator checks it inside checkMotion. nncd's CD and kd-tree are both faster than "
-            "OMPL 1.1 + FCL, so the absolute chi differs too.")
+            f"Our #LP-A is {fmt(100 * lpa_share, 2)}% of N where the paper's equals N: {lpa_order_note(ok)}. "
+            "nncd's CD and kd-tree are both faster than OMPL 1.1 + FCL, so the absolute chi differs too.")
         body.append(
             f"**Paper vs nncd (Fig. 5, {scene}).** The paper: at N = 80K, \"as d grows most of the time is spent on "
             f"NN calls due to the increase in the portion of unsuccessful iterations\". Ours, at N = {fmt(big)}: NN's "
@@ -772,8 +787,12 @@ def section_res(study, figures):
             f"{', '.join('x' + fmt(h, 2) for h in halving) or DASH} per step of RES; at RES = {ok[0].point['res']} "
             f"CD takes {fmt(1 / ok[0].mean(chi) if ok[0].mean(chi) else None, 2)} times NN's time, at RES = "
             f"{ok[-1].point['res']} {fmt(1 / ok[-1].mean(chi) if ok[-1].mean(chi) else None, 2)} times. "
-            f"{verdict(agree_sign(tr, 1))} Our #LP-A is below N (LP-A only after a valid new state) and the tree "
-            "on cubicles is smaller than OMPL.app's, so our #CD in LP is lower than the paper's at every RES.")
+            f"{verdict(agree_sign(tr, 1))} "
+            + ("Our #LP-A is about N (the new state is checked inside LP-A, as OMPL); "
+               if new_state_check(ok) == "in-motion" else
+               "Our #LP-A is below N (LP-A only after a valid new state, `--new-state-check separate`); ")
+            + "the tree on cubicles is smaller than OMPL.app's, so our #CD in LP is lower than the paper's at every "
+            "RES.")
     else:
         body.append("**Paper vs nncd (Fig. 8, Table 5).** The paper: \"there is a linear correlation between RES "
                     f"and chi\". Ours: successful runs at {len(ok)} RES value(s), too few to compare (the failures "

@@ -65,15 +65,25 @@ ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
   next_front_.reserve(kMaxFront);
 }
 
-const ObbCollider::Mapped& ObbCollider::mapped_node(int i) {
+const Vec3& ObbCollider::mapped_centre(int i) {
   Mapped& m = nodes_[i];
   if (node_stamp_[i] != query_) {
     node_stamp_[i] = query_;
-    const ObbHierarchy::Node& n = b_->nodes[i];
-    // fcl::overlap(R0, T0, b1, b2) computes R0 * b2.axis and
-    // R0 * b2.To + T0 for every pair; the same expressions, once.
-    m.axis.noalias() = r_ * n.axis;
-    m.centre = r_ * n.centre + t_;
+    // fcl::overlap(R0, T0, b1, b2) computes R0 * b2.To + T0 for every pair;
+    // the same expression, once. The axes wait for a box test (the sphere
+    // test needs the centre alone).
+    m.centre = r_ * b_->nodes[i].centre + t_;
+    m.axis_mapped = false;
+  }
+  return m.centre;
+}
+
+const ObbCollider::Mapped& ObbCollider::mapped_node(int i) {
+  mapped_centre(i);
+  Mapped& m = nodes_[i];
+  if (!m.axis_mapped) {
+    m.axis_mapped = true;
+    m.axis.noalias() = r_ * b_->nodes[i].axis;  // fcl::overlap's R0 * b2.axis
   }
   return m;
 }
@@ -124,14 +134,16 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
       front_.assign(1, {0, 0});
       return false;
     }
-    stack_.assign(front_.rbegin(), front_.rend());  // popped in the order recorded
+    for (auto it = front_.rbegin(); it != front_.rend(); ++it)  // popped in the order recorded
+      stack_.push_back({it->first, it->second, false});
   } else {
-    stack_.emplace_back(0, 0);
+    stack_.push_back({0, 0, false});
   }
   while (!stack_.empty()) {
-    const auto [ia, ib] = stack_.back();
+    const Pending p = stack_.back();
+    const int ia = p.a, ib = p.b;
     stack_.pop_back();
-    if (apart(ia, ib, counts)) {
+    if (p.spheres_overlap ? boxes_apart(ia, ib, counts) : apart(ia, ib, counts)) {
       remember(ia, ib);
       continue;
     }
@@ -147,15 +159,10 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
       continue;
     }
     // FCL's firstOverSecond: split a when b is a leaf, or a is the larger.
-    // The left child is pushed last so that it is visited first, as FCL's
-    // recursion does.
-    if (y.leaf() || (!x.leaf() && x.size > y.size)) {
-      stack_.emplace_back(x.first_child + 1, ib);
-      stack_.emplace_back(x.first_child, ib);
-    } else {
-      stack_.emplace_back(ia, y.first_child + 1);
-      stack_.emplace_back(ia, y.first_child);
-    }
+    if (y.leaf() || (!x.leaf() && x.size > y.size))
+      push_children({x.first_child, ib}, {x.first_child + 1, ib}, counts);
+    else
+      push_children({ia, y.first_child}, {ia, y.first_child + 1}, counts);
   }
   // A front only deepens; once it is much larger than a traversal from the
   // root would leave, the next query starts from the root again.
@@ -168,19 +175,51 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   return false;
 }
 
-bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
+double ObbCollider::sphere_overlap(int ia, int ib) {
   const ObbHierarchy::Node& x = a_->nodes[ia];
   const ObbHierarchy::Node& y = b_->nodes[ib];
-  const Mapped& my = mapped_node(ib);
-  const Vec3 gap = my.centre - x.centre;
   const double reach = x.radius + y.radius + slack_;
-  if (gap.squaredNorm() > reach * reach) {
+  return reach * reach - (mapped_centre(ib) - x.centre).squaredNorm();
+}
+
+void ObbCollider::push_children(std::pair<int, int> first, std::pair<int, int> second, TraversalCounts& counts) {
+  // The pair whose spheres overlap more (reach^2 - distance^2, no root
+  // needed for an order) is visited first, pushed last: a query in contact
+  // then reaches a touching pair sooner; a free query opens the same pairs
+  // in another order. Pairs whose spheres are apart are settled here, as
+  // apart() would settle them when popped; the others skip the sphere test
+  // when popped.
+  double o1 = sphere_overlap(first.first, first.second);
+  double o2 = sphere_overlap(second.first, second.second);
+  if (o2 > o1) {
+    std::swap(first, second);
+    std::swap(o1, o2);
+  }
+  for (const auto& [pair, overlap] : {std::pair{second, o2}, std::pair{first, o1}}) {
+    if (overlap < 0.0) {
+      ++counts.sphere_rejects;
+      remember(pair.first, pair.second);
+    } else {
+      stack_.push_back({pair.first, pair.second, true});
+    }
+  }
+}
+
+bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
+  if (sphere_overlap(ia, ib) < 0.0) {
     ++counts.sphere_rejects;
     return true;
   }
+  return boxes_apart(ia, ib, counts);
+}
+
+bool ObbCollider::boxes_apart(int ia, int ib, TraversalCounts& counts) {
+  const ObbHierarchy::Node& x = a_->nodes[ia];
+  const ObbHierarchy::Node& y = b_->nodes[ib];
+  const Mapped& my = mapped_node(ib);
   // FCL's BVTesting: its box test in a's box frame.
   ++counts.box_tests;
-  return boxes_disjoint(x.axis, x.extent, my.axis, y.extent, gap);
+  return boxes_disjoint(x.axis, x.extent, my.axis, y.extent, my.centre - x.centre);
 }
 
 void ObbCollider::remember(int ia, int ib) {

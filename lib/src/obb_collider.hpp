@@ -4,9 +4,10 @@
 // flat copy of FCL's own bounding-volume hierarchies, with FCL's own box test
 // (fcl::obbDisjoint) and triangle test (Intersect::intersect_Triangle).
 //
-// The pairs visited, their order, and every test's floating-point inputs are
-// those of fcl::collide(), so the answer is FCL's bit for bit; what differs is
-// the cost of getting there (docs/DESIGN.md, "Collision"):
+// Every test's floating-point inputs are those of fcl::collide(), and every
+// pair FCL would open is opened unless a touching triangle pair was found
+// first, so the answer is FCL's bit for bit; what differs is the cost of
+// getting there (docs/DESIGN.md, "Collision"):
 //  - no virtual call per node pair and no recursion (an explicit stack);
 //  - each node and triangle of the second model is mapped into the first
 //    model's frame once per query, not once per pair it meets (FCL maps it
@@ -16,6 +17,12 @@
 //    could at most lead to triangle tests that all fail;
 //  - the triangle pair that touched last is tried first (consecutive checks
 //    of a planner are close: a contact usually persists);
+//  - of the two child pairs of an opened pair, the one whose bounding
+//    spheres overlap deeper is visited first (FCL: always the left), so a
+//    query in contact reaches a touching pair sooner (40-45% fewer box
+//    tests on the generated puzzle and bug trap, 12-25% on the spiral and
+//    apartment, for RRT*'s motion checks); a free query opens the same
+//    pairs in another order;
 //  - a free query starts where the last one stopped: the pairs it found
 //    apart or tested as leaves (its front, a cut of the tree of pairs, so
 //    every triangle pair lies below exactly one of them) are tested first,
@@ -75,11 +82,21 @@ class ObbCollider {
   struct Mapped {  // a node of b in a's frame
     Eigen::Matrix3d axis;
     Vec3 centre;
+    bool axis_mapped;  // axis is this query's (centre is when the stamp says so)
   };
   static constexpr std::size_t kMaxFront = 4096;  // pairs kept; a larger front is dropped
 
-  const Mapped& mapped_node(int i);
-  bool apart(int ia, int ib, TraversalCounts& counts);  // sphere, then FCL's box test
+  const Vec3& mapped_centre(int i);  // the node's centre in a's frame, mapped once per query
+  const Mapped& mapped_node(int i);  // ... and its axes
+  struct Pending {  // a node pair on the stack
+    int a, b;
+    bool spheres_overlap;  // its sphere test passed when it was pushed
+  };
+
+  bool apart(int ia, int ib, TraversalCounts& counts);        // sphere, then FCL's box test
+  bool boxes_apart(int ia, int ib, TraversalCounts& counts);  // FCL's box test alone
+  double sphere_overlap(int ia, int ib);  // reach^2 - centre distance^2: < 0 when the spheres are apart
+  void push_children(std::pair<int, int> first, std::pair<int, int> second, TraversalCounts& counts);
   void remember(int ia, int ib);                        // onto the next front
   const std::array<Vec3, 3>& mapped_triangle(int t);
   bool triangles_touch(int node_a, int node_b, TraversalCounts& counts);
@@ -97,7 +114,7 @@ class ObbCollider {
   // building a collider on a large world touches no memory it will not use.
   std::unique_ptr<Mapped[]> nodes_;
   std::unique_ptr<std::array<Vec3, 3>[]> triangles_;
-  std::vector<std::pair<int, int>> stack_;
+  std::vector<Pending> stack_;
   std::vector<std::pair<int, int>> front_, next_front_;
   std::size_t root_front_size_ = 0;      // the front a traversal from the root left
   bool recording_ = true;                // false once the next front overflowed

@@ -15,8 +15,9 @@
 // of the shortest path in G_lb, itself a lower bound on the RRG's optimum.
 // Each iteration, after polling the time limit:
 //
-//  1. Extend as RRT* does (tree.hpp): sample, NN, steer, CD on the new
-//     state, LP-A from the nearest vertex x to it. Stop when either fails.
+//  1. Extend as RRT* does (tree.hpp): sample, NN, steer, LP-A from the
+//     nearest vertex x to the new state (with kSeparate, CD on it first).
+//     Stop when either fails.
 //  2. Neighbours under the rule at n = |V| + 1 (as RRT*, queried before the
 //     new vertex v is indexed), sorted by lb(u) + rho(u, v) (OMPL's
 //     IsLessThan; ties by vertex).
@@ -38,9 +39,9 @@
 // per update); LP never does.
 //
 // LP-A: the one extension per iteration. LP-B: consider_edge and the
-// consistency procedure. CD: start, goal, then once per iteration whose
-// steer produced a state. The goal is reached as in RRT* (tree.hpp); apx
-// of the goal only falls (anytime).
+// consistency procedure. CD: start, goal (with kSeparate, then once per
+// iteration whose steer produced a state). The goal is reached as in RRT*
+// (tree.hpp); apx of the goal only falls (anytime).
 //
 // Result: the T_apx path to the goal vertex; vertices: tree vertices;
 // edges: T_apx edges (vertices - 1; G_lb's are in the planner's
@@ -66,7 +67,11 @@ class LbtRrt {
  public:
   LbtRrt(const S& space, const std::vector<double>& start, const std::vector<double>& goal, NearestNeighbors& nn,
          StateStore& store, Cd& cd, Lp& lp, const PlannerOptions& options)
-      : start_(start), cd_(cd), lp_(lp), options_(options), factor_(1.0 + options.epsilon),
+      : start_(start),
+        cd_(cd),
+        lp_(lp),
+        options_(options),
+        factor_(1.0 + options.epsilon),
         growth_(space, start, goal, nn, store, options) {
     if (!(options.epsilon >= 0)) throw InputError("lbt_rrt: epsilon must be >= 0");
   }
@@ -177,7 +182,7 @@ class LbtRrt {
   std::vector<Neighbor> near_;  // the new vertex's neighbours, ids as tree vertices
   std::vector<TreeVertex> affected_;
   std::set<std::pair<double, TreeVertex>> queue_;  // inconsistent vertices by lb, ties by vertex
-  std::vector<double> key_;  // per vertex; erasing (key_[a], a) when a is not queued is a no-op
+  std::vector<double> key_;                        // per vertex; erasing (key_[a], a) when a is not queued is a no-op
 };
 
 }  // namespace detail

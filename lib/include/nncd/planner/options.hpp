@@ -19,6 +19,18 @@ enum class Connection {
   kRadiusHeuristic,  // R-NN with the Sec. 5.3 radius when it applies, else r_n ("rnn-heuristic")
 };
 
+/// Where a tree planner checks the state it steered to. kInMotion: only
+/// inside LP-A's motion check from its nearest tree state, which checks the
+/// end state first, as OMPL's RRTstar and LBTRRT do (checkMotion, whose
+/// DiscreteMotionValidator starts with isValid(s2)), so #LP-A counts every
+/// iteration that steered, as the paper's Table 3 does. kSeparate: a CD call
+/// on the state first and LP-A only when it is valid, which then checks the
+/// state again (one CD call more per valid extension).
+enum class NewStateCheck {
+  kInMotion,  // "in-motion" (default)
+  kSeparate,  // "separate"
+};
+
 struct PlannerOptions {
   /// Uniform samples drawn (batch planners); valid ones become vertices.
   std::size_t samples = 1000;
@@ -44,6 +56,7 @@ struct PlannerOptions {
   /// Probability of steering towards the goal instead of a uniform sample
   /// (OMPL's default 0.05).
   double goal_bias = 0.05;
+  NewStateCheck new_state_check = NewStateCheck::kInMotion;
   /// LBT-RRT's approximation factor: the path is within 1 + epsilon of the
   /// optimum in the roadmap its lower-bound tree keeps.
   double epsilon = 0.4;
@@ -67,6 +80,17 @@ inline std::string connection_name(Connection connection) {
       return "rnn-heuristic";
   }
   return "?";
+}
+
+/// "in-motion", "separate"; InputError naming the text otherwise.
+inline NewStateCheck parse_new_state_check(const std::string& text) {
+  if (text == "in-motion") return NewStateCheck::kInMotion;
+  if (text == "separate") return NewStateCheck::kSeparate;
+  throw InputError("unknown new-state check '" + text + "': expected in-motion or separate");
+}
+
+inline std::string new_state_check_name(NewStateCheck check) {
+  return check == NewStateCheck::kInMotion ? "in-motion" : "separate";
 }
 
 }  // namespace nncd

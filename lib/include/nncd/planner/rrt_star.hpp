@@ -11,9 +11,11 @@
 // when it is 0 (tree.hpp). Each iteration, after polling the time limit:
 //
 //  1. Extend (tree.hpp): goal with probability goal_bias, else a uniform
-//     sample; NN to the nearest vertex; steer by at most `range`; CD on the
-//     new state (cd.valid, once); LP-A from the nearest state to it
-//     (lp.valid_motion(nearest, new, kA)). Stop here when either fails.
+//     sample; NN to the nearest vertex; steer by at most `range`; LP-A from
+//     the nearest state to it (lp.valid_motion(nearest, new, kA)), which
+//     checks the new state first, as OMPL; with options.new_state_check
+//     kSeparate, a CD call on the new state (cd.valid) before LP-A. Stop
+//     here when either fails.
 //  2. Neighbours: connection_neighbors() under the rule at n = |V| + 1
 //     (R-NN radius min(r_n, range), as OMPL; K-NN k_n), queried before the
 //     new state is indexed, so it is not among them.
@@ -34,8 +36,9 @@
 //     validity cache for symmetric spaces never answers for path length).
 //
 // The goal is reached when an extension ends exactly on it (tree.hpp); its
-// cost only falls afterwards (anytime). CD: start, goal, then once per
-// iteration whose steer produced a state. LP-A: one extension + the parent
+// cost only falls afterwards (anytime). CD: start, goal (and with kSeparate
+// once per iteration whose steer produced a state). LP-A: one extension per
+// such iteration (kSeparate: per one whose state CD found valid) + the parent
 // candidates of each new vertex, before it is inserted. LP-B: rewiring, after.
 //
 // Result: the tree path to the goal vertex at the end (solved when the goal

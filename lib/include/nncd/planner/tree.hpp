@@ -12,10 +12,13 @@
 //    LBTRRT do it: draw the goal with probability goal_bias (one
 //    uniform01() per iteration, then the goal or space.sample()), find the
 //    nearest tree state (NN), steer towards the target by at most `range`
-//    (interpolate), CD on the new state, then LP-A from the nearest state to
-//    it. A target at distance 0 from its nearest state (the goal drawn
-//    again once it is a vertex) is skipped before CD: OMPL's LBTRRT does the
-//    same; RRTstar would add a duplicate zero-length vertex.
+//    (interpolate), then LP-A from the nearest state to the new state, which
+//    checks the new state first (options.new_state_check kInMotion, OMPL's
+//    order); with kSeparate, a CD call on the new state comes first and
+//    LP-A runs only when it is valid. A target at distance 0 from its
+//    nearest state (the goal drawn again once it is a vertex) is skipped
+//    before any check: OMPL's LBTRRT does the same; RRTstar would add a
+//    duplicate zero-length vertex.
 //  * The goal. Our problems give a goal state, and OMPL's GoalState is
 //    satisfied only by it (to its tiny threshold), so the goal is reached
 //    when an extension ends exactly on it, which goal bias produces as soon
@@ -147,7 +150,7 @@ inline ConnectionRule tree_rule(const ConnectionSchedule& schedule, std::size_t 
 /// vertex, not yet in the tree.
 struct Extension {
   TreeVertex nearest = kNoTreeVertex;
-  double distance = 0.0;  // from the nearest vertex to the new state
+  double distance = 0.0;          // from the nearest vertex to the new state
   const double* state = nullptr;  // TreeGrowth's scratch, valid until the next extend()
 };
 
@@ -158,13 +161,21 @@ class TreeGrowth {
  public:
   TreeGrowth(const S& space, const std::vector<double>& start, const std::vector<double>& goal, NearestNeighbors& nn,
              StateStore& store, const PlannerOptions& options)
-      : space_(space), goal_(goal), nn_(nn), store_(store), rng_(options.seed),
-        range_(tree_range(space, options)), goal_bias_(options.goal_bias),
+      : space_(space),
+        goal_(goal),
+        nn_(nn),
+        store_(store),
+        rng_(options.seed),
+        range_(tree_range(space, options)),
+        goal_bias_(options.goal_bias),
+        separate_check_(options.new_state_check == NewStateCheck::kSeparate),
         schedule_(space, options, tree_iterations(options) + 1),
-        target_(static_cast<std::size_t>(space.state_size())), steered_(target_.size()) {
+        target_(static_cast<std::size_t>(space.state_size())),
+        steered_(target_.size()) {
     const auto size = static_cast<std::size_t>(space.state_size());
     if (start.size() != size || goal.size() != size)
-      throw InputError(std::string("planner: start and goal need ").append(std::to_string(size)).append(" values each"));
+      throw InputError(
+          std::string("planner: start and goal need ").append(std::to_string(size)).append(" values each"));
     if (store.state_size() != space.state_size())
       throw InputError("planner: the state store's state size does not match the space");
     if (!(range_ > 0)) throw InputError("planner: the steering range must be positive");
@@ -181,7 +192,7 @@ class TreeGrowth {
     return true;
   }
 
-  /// Sample, nearest, steer, CD, LP-A (the header comment). False when the
+  /// Sample, nearest, steer, [CD,] LP-A (the header comment). False when the
   /// iteration produced nothing: a zero-length steer, CD or LP-A invalid.
   template <class Cd, class Lp>
   bool extend(Cd& cd, Lp& lp, Extension& out) {
@@ -198,7 +209,7 @@ class TreeGrowth {
       space_.interpolate(from, target_.data(), range_ / d, steered_.data());
     else
       steered_ = target_;
-    if (!cd.valid(static_cast<const double*>(steered_.data()))) return false;
+    if (separate_check_ && !cd.valid(static_cast<const double*>(steered_.data()))) return false;
     if (!lp.valid_motion(from, steered_.data(), MotionLabel::kA)) return false;
     out.nearest = vertex(nearest->id);
     out.distance = d > range_ ? space_.distance(from, steered_.data()) : d;
@@ -265,6 +276,7 @@ class TreeGrowth {
   Rng rng_;
   double range_;
   double goal_bias_;
+  bool separate_check_;
   ConnectionSchedule schedule_;
   ConnectionRule last_rule_;
   Id base_ = 0;
