@@ -52,9 +52,14 @@
 // `margin`, ...), `point <key>` for every number of job.point, `seed`,
 // `job index` and `wall time`. Common properties: the result's strings and
 // job.point's values that every run of the planner that has them agrees on.
+// Property names are lower case (`point n` for a point's "N" or "n"), so
+// that logs of different experiments loaded into one database (OMPL's
+// readBenchmarkLog, Planner Arena) never bring columns whose names differ
+// only in case, which SQLite takes for the same column.
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -250,16 +255,27 @@ std::optional<OmplValue> number_value(const std::string& name, const Json& v) {
   return std::nullopt;
 }
 
-// Property names come from untrusted keys: made into words, and the first
-// of two that end up the same wins.
+// A property name from an untrusted key: its words in lower case.
+std::string property_name(const std::string& key) {
+  std::string name = ompl_property_words(key);
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return name;
+}
+
+// The first of two properties whose names end up the same wins. A reader's
+// column joins the words with '_' ("a b" and "a_b" are one column), so
+// that is the name compared.
 struct RunBuilder {
   OmplRun run;
   std::set<std::string> names;
   void add(std::optional<OmplValue> v) {
     if (!v) return;
-    v->name = ompl_property_words(v->name);
+    v->name = property_name(v->name);
+    std::string column = v->name;
+    std::replace(column.begin(), column.end(), ' ', '_');
     if (v->name.empty() || (v->name[0] >= '0' && v->name[0] <= '9')) return;
-    if (names.insert(v->name).second) run.push_back(std::move(*v));
+    if (names.insert(column).second) run.push_back(std::move(*v));
   }
 };
 
@@ -423,7 +439,7 @@ std::vector<std::string> write_ompl_logs(const std::string& dir, const Json& mer
           std::string clean = value.first;
           for (char& c : clean)
             if (c == '\n' || c == '\r') c = ' ';
-          lp.planner.common[ompl_property_words(key)] = clean;
+          lp.planner.common[property_name(key)] = clean;
         }
       for (char& c : lp.planner.name)
         if (c == '\n' || c == '\r') c = ' ';

@@ -615,6 +615,10 @@ TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
   // The error job is a crashed, unsolved run with no time.
   EXPECT_NE(log.find("status ENUM\ntime REAL\nvertices INTEGER\nwall time REAL\n2 runs\n"), std::string::npos) << log;
   EXPECT_NE(log.find("point scenario = cubicles\n"), std::string::npos) << log;
+  // Lower case: the point's "N" is `point n`, the column a log whose point
+  // says "n" also has (SQLite's column names ignore case).
+  EXPECT_NE(log.find("\npoint n INTEGER\n"), std::string::npos) << log;
+  EXPECT_EQ(log.find("point N"), std::string::npos) << log;
   EXPECT_NE(log.find("best cost REAL\ncd count INTEGER\ncd time REAL\nchi REAL\n"), std::string::npos) << log;
   // solved 0, status Crash, time and vertices empty, wall time 0.5
   EXPECT_NE(log.find("; 0; 7; ; ; 0.5; \n"), std::string::npos) << log;

@@ -3,7 +3,13 @@
 
 - a merge of shards equals one unsharded run with the same seeds: the same
   jobs, and the same deterministic results (everything but the times);
-- the OMPL benchmark logs of both are the same experiments and runs;
+- the OMPL benchmark logs of both are the same experiments and runs, and all
+  of them load into one SQLite database as OMPL's readBenchmarkLog (Planner
+  Arena's loader) loads them;
+- a run killed with SIGKILL and started again with the same command keeps
+  its finished jobs, drops a torn last line, runs only the rest, and merges
+  to the uninterrupted run's results;
+- the report of merged shards names the machine and build they ran on;
 - the report builds from the merged tiny run;
 - the runner refuses bad arguments with a message naming them.
 
@@ -13,9 +19,12 @@
 import argparse
 import json
 import os
+import signal
+import sqlite3
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = sys.executable
@@ -64,6 +73,97 @@ def log_summary(directory):
     return summary
 
 
+def load_ompl_logs(paths):
+    """The logs in one SQLite database, the way OMPL 1.5's readBenchmarkLog
+    (ompl_benchmark_statistics.py) fills it: a planner_<name> table per
+    planner, a column per run property named by its words joined with '_',
+    added with ALTER TABLE when a later log brings one the table lacks (by a
+    case-sensitive look-up, while SQLite's column names ignore case: two
+    names differing only in case fail there). Returns (connection, {(log,
+    planner): runs the log says it has})."""
+    db = sqlite3.connect(":memory:")
+    c = db.cursor()
+    c.execute("CREATE TABLE experiments (id INTEGER PRIMARY KEY AUTOINCREMENT, name VARCHAR(512), totaltime REAL, "
+              "timelimit REAL, memorylimit REAL, runcount INTEGER, version VARCHAR(128), hostname VARCHAR(1024), "
+              "cpuinfo TEXT, date DATETIME, seed INTEGER, setup TEXT)")
+    c.execute("CREATE TABLE planner_configs (id INTEGER PRIMARY KEY AUTOINCREMENT, planner_name VARCHAR(512) NOT NULL, "
+              "settings TEXT)")
+    c.execute("CREATE TABLE enums (name VARCHAR(512), value INTEGER, description TEXT, PRIMARY KEY (name, value))")
+    expected = {}
+    for path in paths:
+        with open(path) as f:
+            lines = iter(f.read().split("\n"))
+        version = next(lines).split()[-1]
+        name = next(lines).split()[-1]
+        for _ in range(int(next(lines).split()[0])):  # experiment properties
+            next(lines)
+        host = next(lines).split()[-1]
+        date = " ".join(next(lines).split()[2:])
+        blocks = []
+        for _ in range(2):  # <<<| setup |>>> and <<<| cpu info |>>>
+            assert next(lines).startswith("<<<|"), path
+            block = []
+            for line in lines:
+                if line.startswith("|>>>"):
+                    break
+                block.append(line)
+            blocks.append("\n".join(block))
+        seed, limit, memory, runs, total = (next(lines).split()[0] for _ in range(5))
+        for _ in range(int(next(lines).split()[0])):  # enums
+            enum = next(lines).split("|")
+            for value, description in enumerate(enum[1:]):
+                c.execute("INSERT OR IGNORE INTO enums VALUES (?, ?, ?)", (enum[0], value, description))
+        c.execute("INSERT INTO experiments VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+                  (None, name, float(total), float(limit), float(memory), int(float(runs)), version, host, blocks[1],
+                   date, int(seed), blocks[0]))
+        experiment = c.lastrowid
+        for _ in range(int(next(lines).split()[0])):  # planners
+            planner = next(lines)
+            settings = "".join(next(lines) + ";" for _ in range(int(next(lines).split()[0])))
+            c.execute("INSERT INTO planner_configs VALUES (?, ?, ?)", (None, planner, settings))
+            planner_id = c.lastrowid
+            properties = {}
+            for _ in range(int(next(lines).split()[0])):
+                words = next(lines).split()
+                properties["_".join(words[:-1])] = words[-1]
+            table = f"planner_{planner}"
+            c.execute(f"CREATE TABLE IF NOT EXISTS `{table}` (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid "
+                      "INTEGER, plannerid INTEGER" + "".join(f", {k} {v}" for k, v in properties.items()) + ")")
+            have = [d[0] for d in c.execute(f"SELECT * FROM `{table}`").description]
+            for column, kind in properties.items():
+                if column not in have:
+                    c.execute(f"ALTER TABLE `{table}` ADD {column} {kind}")
+            count = int(next(lines).split()[0])
+            expected[(path, planner)] = count
+            for _ in range(count):
+                values = [None if not x else float(x) for x in next(lines).split("; ")[:-1]]
+                c.execute(f"INSERT INTO `{table}` (experimentid, plannerid, {', '.join(properties)}) VALUES "
+                          f"({', '.join('?' * (len(values) + 2))})", [experiment, planner_id, *values])
+            assert next(lines) == ".", f"{path}: planner {planner}: expected '.' after the runs"
+    db.commit()
+    return db, expected
+
+
+def runs_in_db(db, expected):
+    """{(log, planner): rows} from the database, to compare with expected."""
+    got = {}
+    names = sorted({path for path, _ in expected})
+    for (path, planner) in expected:
+        experiment = names.index(path) + 1  # experiments were inserted in path order
+        got[(path, planner)] = db.execute(f"SELECT count(*) FROM `planner_{planner}` WHERE experimentid = ? AND "
+                                          "plannerid IN (SELECT id FROM planner_configs WHERE planner_name = ?)",
+                                          (experiment, planner)).fetchone()[0]
+    return got
+
+
+def line_count(path):
+    try:
+        with open(path) as f:
+            return sum(1 for line in f if line.endswith("\n"))
+    except OSError:
+        return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--nncd", default=os.path.join(ROOT, "build", "bin", "nncd"))
@@ -105,6 +205,55 @@ def main():
         logs_w, logs_s = log_summary(os.path.join(tmp, "log-whole")), log_summary(os.path.join(tmp, "log-shards"))
         check(len(logs_w) > 0, f"OMPL logs written ({len(logs_w)})")
         check(logs_w == logs_s, "the OMPL logs of the shards hold the same experiments, planners and run counts")
+        log_dir = os.path.join(tmp, "log-shards")
+        log_paths = sorted(os.path.join(log_dir, name) for name in os.listdir(log_dir))
+        try:
+            db, expected = load_ompl_logs(log_paths)
+            got = runs_in_db(db, expected)
+            check(got == expected and sum(got.values()) == len(jobs_s),
+                  f"all {len(log_paths)} OMPL logs load into one SQLite database as readBenchmarkLog loads them, "
+                  f"with every run ({sum(got.values())} of {len(jobs_s)} jobs)")
+        except (sqlite3.Error, AssertionError, StopIteration, ValueError) as e:
+            check(False, f"all OMPL logs load into one SQLite database as readBenchmarkLog loads them ({e})")
+
+        # Resume: kill a run mid-way (SIGKILL to its process group: the
+        # runner and the job it is running), tear its last line, start it
+        # again with the same command.
+        resumed = os.path.join(tmp, "resumed")
+        runs_file = os.path.join(resumed, "runs.jsonl")
+        command = [*common, "--jobs", "1", "--out", resumed]
+        proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                start_new_session=True)
+        deadline = time.monotonic() + 300
+        while line_count(runs_file) < 4 and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.02)
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+        with open(runs_file) as f:
+            before = [line for line in f.read().split("\n")[1:] if line.strip()]
+        check(0 < len(before) < head_w["jobs_total"], f"the killed run had finished some jobs ({len(before)} of "
+                                                      f"{head_w['jobs_total']})")
+        with open(runs_file, "a") as f:
+            f.write('{"job": {"index": 0, "id": "torn')  # a line cut short by the kill
+        again = run(*command)
+        check("torn" in again.stderr and f"{len(before)} finished job(s) kept" in again.stderr,
+              "the second run says what it kept and that it dropped the torn line")
+        head_r, jobs_r = read_runs(runs_file)
+        with open(runs_file) as f:
+            after = [line.rstrip("\n") for line in list(f)[1:] if line.strip()]
+        check(after[:len(before)] == before, "the finished jobs are kept as they were (not run again)")
+        check(sorted(jobs_r) == sorted(jobs_w) and len(after) == len(jobs_w),
+              f"after the resume every job is there once ({len(after)} of {len(jobs_w)})")
+        merged_resumed = os.path.join(tmp, "resumed.jsonl")
+        run(nncd, "merge", "--out", merged_resumed, runs_file)
+        _, jobs_m = read_runs(merged_resumed)
+        differing = [i for i in jobs_w if deterministic(jobs_w[i]) != deterministic(jobs_m.get(i, {"job": None}))]
+        check(not differing, "the resumed run merges to the uninterrupted run's results but for times")
+        again = run(*command)
+        check("0 of" in again.stderr, "a finished run started again runs nothing")
+        fresh_stderr = run(*command, "--fresh").stderr
+        check(f"{head_w['jobs_total']} of {head_w['jobs_total']} jobs to run" in fresh_stderr,
+              "--fresh runs every job again")
 
         with open(gbench) as f:
             runs = json.load(f)["benchmarks"]
@@ -125,6 +274,9 @@ def main():
         figures = os.listdir(os.path.join(out, "figures"))
         check(sum(f.endswith(".png") for f in figures) >= 10 and sum(f.endswith(".svg") for f in figures) >= 10,
               f"the report's figures, PNG and SVG ({len(figures)} files)")
+        machine = head_s["merged_from"][0]["machine"]
+        check(f"- Machine: {machine['host']}, {machine['cpu']}" in report and "Machine: ?" not in report and
+              "commit `?`" not in report, "the report of merged shards names their machine and build")
         for heading in ("Fig. 1", "Fig. 3", "Table 2", "Fig. 4", "Fig. 5", "Table 3", "Fig. 6a", "Fig. 6b", "Fig. 7",
                         "Table 4", "Fig. 8", "Table 5", "Fig. 9b", "NN backend"):
             check(heading in report, f"the report has {heading}")

@@ -1053,8 +1053,40 @@ def section_bench(bench, path):
     return Section("bench", "Benchmarks (results/bench.json)", text)
 
 
+def run_sources(header):
+    """The headers a runs file came from: its merged shards, or itself."""
+    shards = header.get("merged_from") or []
+    return shards if shards else [header]
+
+
+def machine_lines(header):
+    """One line per distinct machine and build of the shards (a merged file
+    keeps every shard's header in merged_from; load is per shard)."""
+    sources = run_sources(header)
+    machines, builds = {}, {}
+    for h in sources:
+        m, b = h.get("machine", {}) or {}, h.get("build", {}) or {}
+        key = (m.get("host", "?"), m.get("cpu", "?"), m.get("cores", "?"), m.get("kernel", "?"))
+        machines.setdefault(key, []).append(m.get("load_at_start"))
+        bkey = (b.get("commit", "?"), b.get("CMAKE_BUILD_TYPE", "?"), b.get("CMAKE_CXX_COMPILER", "?"),
+                b.get("CMAKE_CXX_FLAGS_RELEASE", "?"))
+        builds.setdefault(bkey, 0)
+        builds[bkey] += 1
+    lines = []
+    label = "Machine" if len(machines) == 1 else f"Machines ({len(machines)})"
+    for (host, cpu, cores, kernel), loads in machines.items():
+        known = [x for x in loads if x is not None]
+        load = (fmt(known[0], 3) if len(known) == 1 else
+                f"{fmt(min(known), 3)} to {fmt(max(known), 3)} over {len(known)} shards" if known else DASH)
+        lines.append(f"- {label}: {host}, {cpu}, {cores} cores, kernel {kernel}, load average at start {load}.")
+    label = "Build" if len(builds) == 1 else f"Builds ({len(builds)}: the shards differ)"
+    for (commit, build_type, compiler, flags), n in builds.items():
+        lines.append(f"- {label}: commit `{commit}`, {build_type}, {compiler} `{flags}`"
+                     + (f" ({n} shards)" if len(builds) > 1 else "") + ".")
+    return lines
+
+
 def section_header(header, study, runs_path):
-    m, b = header.get("machine", {}), header.get("build", {})
     recs = study.records
     failed = sum(1 for r in recs if "error" in r)
     seeds = {}
@@ -1062,16 +1094,18 @@ def section_header(header, study, runs_path):
         job = r["job"]
         seeds.setdefault((job["experiment"], tuple(sorted(job["point"].items()))), set()).add(job["seed"])
     per_point = sorted({len(s) for s in seeds.values()})
+    sources = run_sources(header)
+    parallel = sorted({h.get("jobs_parallel") for h in sources if h.get("jobs_parallel") is not None})
+    started = sorted(str(h["started"]) for h in sources if h.get("started"))
     lines = [
         f"- Runs file: `{os.path.basename(runs_path)}`, mode `{header.get('mode', '?')}`, manifest "
-        f"`{str(header.get('manifest', '?'))[:12]}`, started {header.get('started', '?')}.",
-        f"- Machine: {m.get('host', '?')}, {m.get('cpu', '?')}, {m.get('cores', '?')} cores, kernel "
-        f"{m.get('kernel', '?')}, load average at start {fmt(m.get('load_at_start'), 3)}.",
-        f"- Build: commit `{b.get('commit', '?')}`, {b.get('CMAKE_BUILD_TYPE', '?')}, "
-        f"{b.get('CMAKE_CXX_COMPILER', '?')} `{b.get('CMAKE_CXX_FLAGS_RELEASE', '?')}`.",
-        f"- Jobs run at once: {header.get('jobs_parallel', '?')}"
+        f"`{str(header.get('manifest', '?'))[:12]}`, started {started[0] if started else '?'}"
+        + (f" (first of {len(sources)} shards)" if len(sources) > 1 else "") + ".",
+        *machine_lines(header),
+        f"- Jobs run at once: {', '.join(map(str, parallel)) or '?'}"
         + (" (parallel jobs share the cores, caches and memory bandwidth: times are comparable within this run, "
-           "not with a run at another parallelism)" if (header.get("jobs_parallel") or 1) > 1 else "") + ".",
+           "not with a run at another parallelism)" if (max(parallel) if parallel else 1) > 1 else "")
+        + (" (the shards differ)" if len(parallel) > 1 else "") + ".",
         f"- Runs per point: {', '.join(map(str, per_point)) or DASH}; jobs in this file: {len(recs)} of "
         f"{header.get('jobs_total', '?')} in the study; failed: {failed}.",
     ]

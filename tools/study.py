@@ -7,7 +7,7 @@ machine, shard or rerun enumerates the very same jobs in the same order and
 with the same index; its sha256 (the "manifest") ties shards together.
 
   tools/study.py [--full | --tiny] [--seeds K] [--only EXP,...] [--jobs N] [--shard i/N]
-                 [--out DIR] [--nncd PATH] [--list]
+                 [--out DIR] [--nncd PATH] [--fresh] [--list]
 
 writes DIR/runs.jsonl (or DIR/runs.shard-<i>-of-<N>.jsonl), JSON Lines:
   line 1  header: {"nncd_study": 1, "mode", "manifest", "jobs_total",
@@ -19,6 +19,13 @@ writes DIR/runs.jsonl (or DIR/runs.shard-<i>-of-<N>.jsonl), JSON Lines:
            "wall_s", and "result" (what `nncd plan` printed) or "error"}
 `nncd merge` joins shard files (sorted by index) and writes OMPL benchmark
 logs; tools/report.py turns a merged file into plots and results/report.md.
+
+Resuming: when the runs file exists and its header is the same study (the
+manifest), mode, shard and nncd binary (its sha256), the finished jobs in it
+are kept and only the others run (a torn last line, from a kill while it
+was written, is dropped): the same command picks up after a time limit, a
+preemption or a crash. Another study, shard or binary starts over, and so
+does --fresh.
 
 Jobs run as separate processes, `--jobs N` at a time. With N > 1 they share
 the machine's cores, caches and memory bandwidth: primitives' times stay
@@ -276,8 +283,18 @@ def machine_info():
             "load_at_start": load}
 
 
+def file_sha256(path):
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
 def build_info(nncd):
-    info = {"nncd": os.path.abspath(nncd)}
+    # The binary's digest tells a resumed run whether its finished jobs came
+    # from the same program (a commit string does not: a dirty tree).
+    info = {"nncd": os.path.abspath(nncd), "nncd_sha256": file_sha256(nncd)}
     try:
         info["commit"] = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
                                         text=True, check=True).stdout.strip()
@@ -356,6 +373,46 @@ def run_job(nncd, job, timeout):
     return {"job": job.record(), "wall_s": wall, "result": result}
 
 
+def resume_records(path, header, wanted):
+    """The finished jobs of an earlier run of the same command into `path`:
+    (lines to keep, a note for stderr). Kept only when that run was the same
+    study, shard and binary; a torn last line (the run was killed while
+    writing it) is dropped, and so is any line that is not a job of `wanted`."""
+    if not os.path.exists(path):
+        return [], None
+    with open(path, "rb") as f:
+        data = f.read().decode("utf-8", errors="replace")
+    lines = data.split("\n")
+    torn = lines.pop() if lines else ""  # text after the last newline: a line cut short
+    try:
+        old = json.loads(lines[0]) if lines else None
+    except json.JSONDecodeError:
+        old = None
+    if not isinstance(old, dict) or "nncd_study" not in old:
+        return [], f"{path} has no study header: starting over"
+    for key, what in (("manifest", "study"), ("mode", "mode"), ("shard", "shard")):
+        if old.get(key) != header[key]:
+            return [], f"{path} is another {what} ({key} {old.get(key)} here, {header[key]} now): starting over"
+    if (old.get("build") or {}).get("nncd_sha256") != header["build"]["nncd_sha256"]:
+        return [], f"{path} was written by another nncd binary: starting over"
+    kept, seen, dropped = [], set(), 1 if torn.strip() else 0
+    for number, line in enumerate(lines[1:], start=2):
+        if not line.strip():
+            continue
+        try:
+            record = json.loads(line)
+            index = record["job"]["index"]
+        except (json.JSONDecodeError, KeyError, TypeError):
+            dropped += 1
+            print(f"study: {path}:{number}: not a job record; dropped", file=sys.stderr)
+            continue
+        if index in wanted and index not in seen:
+            seen.add(index)
+            kept.append(line)
+    note = f"resuming {path}: {len(kept)} finished job(s) kept"
+    return kept, note + (f", {dropped} torn or unreadable line(s) dropped" if dropped else "")
+
+
 def parse_shard(text):
     try:
         i, n = (int(x) for x in text.split("/"))
@@ -380,6 +437,9 @@ def main(argv=None):
     ap.add_argument("--nncd", default=os.path.join(ROOT, "build", "bin", "nncd"), help="the nncd binary")
     ap.add_argument("--timeout-factor", type=float, default=30.0,
                     help="a job is killed after 60 s + this x its cost estimate")
+    ap.add_argument("--fresh", action="store_true",
+                    help="run every job again (default: keep the finished jobs that an interrupted run of the same "
+                         "command, binary and shard left in the output file)")
     ap.add_argument("--list", action="store_true", help="print the jobs (index, id, argv) and exit")
     args = ap.parse_args(argv)
 
@@ -415,13 +475,29 @@ def main(argv=None):
               "build": build_info(args.nncd), "started": datetime.datetime.now().astimezone().isoformat()}
     if only:
         header["mode"] += ",only=" + ",".join(only)
-    print(f"study: {len(mine)} of {len(jobs)} jobs ({mode}, shard {index}/{count}, {args.jobs} at a time) -> {path}",
-          file=sys.stderr)
-    bar = ProgressBar(mine)
-    failures = []
-    with open(path, "w") as out:
+    kept, note = ([], None) if args.fresh else resume_records(path, header, {j.index for j in mine})
+    if note:
+        print(f"study: {note}", file=sys.stderr)
+    done = {json.loads(line)["job"]["index"] for line in kept}
+    if kept:
+        header["resumed"] = {"jobs_kept": len(kept)}
+    todo = [j for j in mine if j.index not in done]
+    print(f"study: {len(todo)} of {len(jobs)} jobs to run ({mode}, shard {index}/{count}, {args.jobs} at a time) "
+          f"-> {path}", file=sys.stderr)
+    # The kept jobs are rewritten to a new file that replaces the old at
+    # once: a kill at any moment leaves either file whole (but a torn last
+    # line, which the next resume drops).
+    partial = path + ".partial"
+    with open(partial, "w") as out:
         out.write(json.dumps(header) + "\n")
+        for line in kept:
+            out.write(line + "\n")
         out.flush()
+        os.fsync(out.fileno())
+    os.replace(partial, path)
+    bar = ProgressBar(todo)
+    failures = []
+    with open(path, "a") as out:
         write_lock = threading.Lock()
 
         def one(job):
@@ -434,11 +510,11 @@ def main(argv=None):
             bar.update(job, "error" not in record)
 
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
-            for future in [pool.submit(one, j) for j in mine]:
+            for future in [pool.submit(one, j) for j in todo]:
                 future.result()
     for line in failures[:20]:
         print(f"study: FAILED {line}", file=sys.stderr)
-    print(f"study: wrote {path} ({len(mine)} jobs, {len(failures)} failed) in {fmt_time(time.monotonic() - bar.start)}",
+    print(f"study: wrote {path} ({len(mine)} jobs, {len(todo)} run now, {len(failures)} failed) in {fmt_time(time.monotonic() - bar.start)}",
           file=sys.stderr)
     return 0
 
