@@ -7,6 +7,12 @@ function(nncd_target_defaults target)
     return()
   endif()
   target_compile_features(${target} PUBLIC cxx_std_20)
+  if(NNCD_PYTHON AND type STREQUAL "STATIC_LIBRARY")
+    # Linked into the Python module too. No semantic interposition: calls
+    # within a library still inline as they do without -fPIC.
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic $<$<BOOL:${NNCD_WERROR}>:-Werror>)
   if(NNCD_SANITIZE)
     # UBSan without the checks ASan already makes (null: a null access is a

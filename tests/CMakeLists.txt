@@ -98,3 +98,12 @@ if(NOT NNCD_SANITIZE)
   # tools/study.py + nncd merge + report: shards merge to the unsharded run.
   add_test(NAME study COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_study.py --nncd $<TARGET_FILE:nncd>)
 endif()
+
+# The Python package (python/), by pytest, against the C++ library and the
+# CLI; the package is imported from the build tree.
+if(NNCD_PYTHON)
+  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                      ${PROJECT_SOURCE_DIR}/tests/test_python.py)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;NNCD_BIN=$<TARGET_FILE:nncd>")
+endif()
