@@ -87,6 +87,33 @@ class ReportFromTinyRun(unittest.TestCase):
         _, mismatch, errors = filecmp.cmpfiles(self.out, again, names, shallow=False)
         self.assertEqual((mismatch, errors), ([], []))
 
+    def test_merged_shards_of_two_machines_are_both_listed(self):
+        import json
+        with open(os.path.join(DATA, "study_tiny.jsonl")) as f:
+            lines = f.readlines()
+        shard = json.loads(lines[0])
+        other = json.loads(lines[0])
+        other["machine"] = dict(shard["machine"], host="node7", cpu="AMD EPYC 7763", load_at_start=0.5)
+        other["build"] = dict(shard["build"], commit="abc1234")
+        other["jobs_parallel"] = 1
+        merged = {k: shard[k] for k in ("nncd_study", "mode", "manifest", "jobs_total")}
+        merged.update({"shard": {"index": 0, "count": 1}, "jobs_missing": 0, "merged_from": [shard, other]})
+        path = os.path.join(self.tmp.name, "two_machines.jsonl")
+        with open(path, "w") as f:
+            f.writelines([json.dumps(merged) + "\n"] + lines[1:])
+        out = os.path.join(self.tmp.name, "d")
+        proc = build(out, runs=path)
+        self.assertEqual(proc.returncode, 0, proc.stderr)
+        with open(os.path.join(out, "report.md")) as f:
+            text = f.read()
+        self.assertIn(f"- Machines (2): {shard['machine']['host']}, {shard['machine']['cpu']}", text)
+        self.assertIn("- Machines (2): node7, AMD EPYC 7763", text)
+        self.assertIn("Builds (2: the shards differ)", text)
+        self.assertIn(f"commit `{shard['build']['commit']}`", text)
+        self.assertIn("commit `abc1234`", text)
+        self.assertIn("Jobs run at once: 1, 2", text)
+        self.assertNotIn("Machine: ?", text)
+
     def test_malformed_runs_file_names_file_and_line(self):
         bad = os.path.join(self.tmp.name, "bad.jsonl")
         with open(os.path.join(DATA, "study_tiny.jsonl")) as f:
