@@ -1,13 +1,16 @@
 // nncd plan: one planner run on a problem, every primitive timed and
-// counted, printed as one JSON object (issue 5's schema).
+// counted, printed as one JSON object (docs/DESIGN.md, "The profile record").
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/core/format.hpp"
 #include "nncd/nn/factory.hpp"
 #include "nncd/planner/fmt_star.hpp"
 #include "nncd/planner/lazy_sprm_star.hpp"
@@ -100,9 +103,11 @@ PlannerResult run_named(const std::string& planner, const S& space, const Proble
 struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl", new_state_check;
-  long long n = 1000, iterations = -1;
+  long long n = 1000;
+  std::optional<long long> iterations;
   bool n_given = false, inflate = false;
-  double eta = 1.0, res = -1.0, step = -1.0, time_limit = 0.0, range = 0.0;
+  std::optional<double> res, step;  // given or not: any given value is checked
+  double eta = 1.0, time_limit = 0.0, range = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -147,16 +152,16 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     for (const std::string& p : kPlanners) known += (known.empty() ? "" : ", ") + p;
     throw InputError("--planner: '" + args.planner + "' is not available; expected one of: " + known);
   }
-  if (args.res >= 0.0 && args.step >= 0.0) throw InputError("give at most one of --res, --step");
+  if (args.res && args.step) throw InputError("give at most one of --res, --step");
   const bool tree = incremental(args.planner);
-  if (args.iterations >= 0 && !tree)
+  if (args.iterations && !tree)
     throw InputError("--iterations applies to rrt_star and lbt_rrt; " + args.planner + " takes --n samples");
-  if (args.iterations >= 0 && args.n_given)
+  if (args.iterations && args.n_given)
     throw InputError("give at most one of --n, --iterations (for " + args.planner + " they are the same)");
-  const long long n = args.iterations >= 0 ? args.iterations : args.n;
+  const long long n = args.iterations ? *args.iterations : args.n;
   if (n < 1)
-    throw InputError(args.iterations >= 0 ? "--iterations: expected a positive number"
-                                          : "--n: expected a positive number of samples");
+    throw InputError(args.iterations ? "--iterations: expected a positive number, got " + std::to_string(n)
+                                     : "--n: expected a positive number of samples, got " + std::to_string(n));
   const Problem problem = args.problem.load();
   PlannerOptions options;
   options.samples = static_cast<std::size_t>(n);
@@ -170,9 +175,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   }
   options.seed = args.seed;
   options.time_limit_s = args.time_limit;
-  options.spacing =
-      args.step >= 0.0 ? MotionSpacing::step(args.step) : MotionSpacing::resolution(args.res >= 0.0 ? args.res : 0.01);
-  if (!(options.spacing.value > 0.0)) throw InputError("--res/--step: expected a positive spacing");
+  options.spacing = args.step ? MotionSpacing::step(*args.step) : MotionSpacing::resolution(args.res.value_or(0.01));
+  if (!(options.spacing.value > 0.0) || !std::isfinite(options.spacing.value))
+    throw InputError(std::string(args.step ? "--step" : "--res") + ": expected a positive spacing, got " +
+                     format_number(options.spacing.value));
   CheckerOptions checker_options;
   if (args.inflate) checker_options.margin = problem_inflation_margin(problem, options.spacing);
   const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker), checker_options);
@@ -237,11 +243,15 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option_function<long long>(
       "--n", [args](long long n) { args->n = n, args->n_given = true; },
       "samples (batch planners) or iterations (rrt_star, lbt_rrt); default 1000");
-  cmd->add_option("--iterations", args->iterations, "iterations of rrt_star / lbt_rrt (the same as --n for them)");
+  cmd->add_option_function<long long>(
+      "--iterations", [args](long long v) { args->iterations = v; },
+      "iterations of rrt_star / lbt_rrt (the same as --n for them)");
   cmd->add_option("--connect", args->connect, "rnn (default), knn or rnn-heuristic");
   cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
-  cmd->add_option("--res", args->res, "LP resolution, a fraction of the space's extent (default 0.01)");
-  cmd->add_option("--step", args->step, "LP step, an absolute C-space distance");
+  cmd->add_option_function<double>(
+      "--res", [args](double v) { args->res = v; }, "LP resolution, a fraction of the space's extent (default 0.01)");
+  cmd->add_option_function<double>(
+      "--step", [args](double v) { args->step = v; }, "LP step, an absolute C-space distance");
   cmd->add_option("--range", args->range,
                   "rrt_star / lbt_rrt: the longest extension, a C-space distance (default: 0.2 x extent, as OMPL)")
       ->check(CLI::PositiveNumber);

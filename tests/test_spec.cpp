@@ -1,5 +1,6 @@
-// The runtime space spec: every form of DESIGN.md, OMPL's default weights,
-// canonical round trips, and errors that name the position.
+// The runtime space spec: every form of the grammar in space/spec.hpp,
+// OMPL's default weights, canonical round trips, and errors that name the
+// position.
 
 #include <gtest/gtest.h>
 

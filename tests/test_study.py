@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The study pipeline end to end on a tiny run (issue 6's tests):
+"""The study pipeline end to end on a tiny run:
 
 - a merge of shards equals one unsharded run with the same seeds: the same
   jobs, and the same deterministic results (everything but the times);

@@ -91,7 +91,8 @@ class KdTree final : public NearestNeighbors {
 
   void insert(Id id) override {
     if (!mark_present(id)) return;
-    std::vector<double> x(store()[id], store()[id] + dim_);
+    std::vector<double>& x = insert_scratch_;  // no allocation per insert (trees grow one state at a time)
+    x.assign(store()[id], store()[id] + dim_);
     space_.canonicalize(x.data());
     if (root_ == kNone) {
       root_ = new_leaf(kNone);
@@ -595,6 +596,7 @@ class KdTree final : public NearestNeighbors {
   std::vector<Location> location_;
   int root_ = kNone;
   mutable Cursor cursor_;
+  std::vector<double> insert_scratch_;
 };
 
 }  // namespace nncd

@@ -1,5 +1,5 @@
 #pragma once
-// The runtime space spec of the CLI and of files (DESIGN.md):
+// The runtime space spec of the CLI and of files:
 //
 //   spec      := component ('x' component)*
 //   component := base [':' weights] ['^' copies]
