@@ -157,8 +157,8 @@ Shard parse_header(const Json& header, const Where& where) {
   s.index = need_count(shard, "index", where, "header shard");
   s.count = need_count(shard, "count", where, "header shard");
   if (s.index >= s.count)
-    fail(where, "header: shard index " + std::to_string(s.index) + " is not below shard count " +
-                    std::to_string(s.count));
+    fail(where,
+         "header: shard index " + std::to_string(s.index) + " is not below shard count " + std::to_string(s.count));
   if (const auto it = header.find("merged_from"); it != header.end() && !it->is_array())
     fail(where, "header: \"merged_from\": expected an array, got " + quote(*it));
   return s;
@@ -170,8 +170,8 @@ Job parse_job(Json line, const Where& where, std::uint64_t jobs_total, bool need
   const Json& j = need_object(line, "job", where, "job line");
   job.index = need_count(j, "index", where, "job");
   if (job.index >= jobs_total)
-    fail(where, "job: \"index\" " + std::to_string(job.index) + " is out of range: expected 0 <= index < jobs_total = " +
-                    std::to_string(jobs_total));
+    fail(where, "job: \"index\" " + std::to_string(job.index) +
+                    " is out of range: expected 0 <= index < jobs_total = " + std::to_string(jobs_total));
   job.id = need_string(j, "id", where, "job");
   if (!member(line, "wall_s", where, "job line").is_number())
     fail(where, "job line: \"wall_s\": expected a number, got " + quote(line["wall_s"]));
@@ -331,8 +331,10 @@ OmplRun run_of(const Json& line, LogPlanner& planner) {
     for (const auto& [key, v] : r["counts"].items()) b.add(number_value(key + " count", v));
   for (const auto& [key, v] : r.items()) {
     if (key == "solved" || key == "cost") continue;
-    if (v.is_string()) planner.offer(key, v.get<std::string>());
-    else if (v.is_number()) b.add(number_value(key, v));
+    if (v.is_string())
+      planner.offer(key, v.get<std::string>());
+    else if (v.is_number())
+      b.add(number_value(key, v));
   }
   return b.run;
 }
@@ -539,7 +541,8 @@ void write_gbench(const std::string& path, const Json& merged_header, const std:
   context["executable"] = "nncd plan (the study's jobs)";
   context["num_cpus"] = first.contains("machine") ? first["machine"].value("cores", 0) : 0;
   context["library_build_type"] = "release";
-  context["nncd_study"] = Json{{"mode", merged_header["mode"]}, {"manifest", merged_header["manifest"]},
+  context["nncd_study"] = Json{{"mode", merged_header["mode"]},
+                               {"manifest", merged_header["manifest"]},
                                {"jobs_total", merged_header["jobs_total"]}};
   std::ofstream file(path, std::ios::binary);
   if (!file) throw InputError("--gbench " + path + ": cannot open for writing");
@@ -604,11 +607,11 @@ int run_merge(const MergeArgs& args, std::ostream& out) {
         break;
       }
     }
-    throw InputError(std::to_string(missing) + " of " + std::to_string(total) + " jobs missing (indices " + first +
-                     (missing > listed ? ", ..." : "") + ")" +
-                     (absent.empty() ? "" : "; shards not given: " + absent + " of " +
-                                                std::to_string(shards.front().count)) +
-                     "; pass --allow-partial to merge what there is");
+    throw InputError(
+        std::to_string(missing) + " of " + std::to_string(total) + " jobs missing (indices " + first +
+        (missing > listed ? ", ..." : "") + ")" +
+        (absent.empty() ? "" : "; shards not given: " + absent + " of " + std::to_string(shards.front().count)) +
+        "; pass --allow-partial to merge what there is");
   }
 
   Json header;

@@ -27,6 +27,7 @@
 #include "nncd/space/atom.hpp"
 #include "nncd/space/dispatch.hpp"
 #include "nncd/space/spec.hpp"
+#include "problem_args.hpp"
 
 namespace py = pybind11;
 
@@ -46,18 +47,12 @@ std::size_t rows_of(const Array& a, int width, const char* what) {
   return static_cast<std::size_t>(a.shape(0));
 }
 
-py::array_t<std::int64_t> ids_array(std::vector<std::int64_t>&& v, std::size_t rows, std::size_t cols) {
-  py::array_t<std::int64_t> out(
-      cols == 0 ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows)}
-                : std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
-  std::copy(v.begin(), v.end(), out.mutable_data());
-  return out;
-}
-
-py::array_t<double> doubles_array(const std::vector<double>& v, std::size_t rows, std::size_t cols) {
-  py::array_t<double> out(
-      cols == 0 ? std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows)}
-                : std::vector<py::ssize_t>{static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+// A NumPy array of `rows` (x `cols`, when cols > 0) values copied from v.
+template <class T>
+py::array_t<T> to_array(const std::vector<T>& v, std::size_t rows, std::size_t cols) {
+  std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(rows)};
+  if (cols > 0) shape.push_back(static_cast<py::ssize_t>(cols));
+  py::array_t<T> out(shape);
   std::copy(v.begin(), v.end(), out.mutable_data());
   return out;
 }
@@ -87,7 +82,7 @@ class PySpace {
       Rng rng(seed);
       for (std::size_t i = 0; i < n; ++i) sample_(rng, out.data() + i * state_size_);
     }
-    return doubles_array(out, n, static_cast<std::size_t>(state_size_));
+    return to_array(out, n, static_cast<std::size_t>(state_size_));
   }
 
   /// Row by row distances of two arrays of states (or one state against many).
@@ -103,7 +98,7 @@ class PySpace {
       for (std::size_t i = 0; i < n; ++i)
         out[i] = distance_(pa + (na == 1 ? 0 : i) * state_size_, pb + (nb == 1 ? 0 : i) * state_size_);
     }
-    return doubles_array(out, n, 0);
+    return to_array(out, n, 0);
   }
 
   template <class F>
@@ -157,7 +152,7 @@ class PyIndex {
         for (Id id : added) index_->insert(id);
       std::copy(added.begin(), added.end(), ids.begin());
     }
-    return ids_array(std::move(ids), n, 0);
+    return to_array(ids, n, 0);
   }
 
   py::tuple nearest(const Array& queries) const {
@@ -175,7 +170,7 @@ class PyIndex {
         dist[i] = nb->distance;
       }
     }
-    return py::make_tuple(ids_array(std::move(ids), m, 0), doubles_array(dist, m, 0));
+    return py::make_tuple(to_array(ids, m, 0), to_array(dist, m, 0));
   }
 
   py::tuple knn(const Array& queries, std::size_t k) const {
@@ -196,7 +191,7 @@ class PyIndex {
         }
       }
     }
-    return py::make_tuple(ids_array(std::move(ids), m, kk), doubles_array(dist, m, kk));
+    return py::make_tuple(to_array(ids, m, kk), to_array(dist, m, kk));
   }
 
   /// Per query, the (ids, distances) within r, sorted; as CSR arrays
@@ -221,8 +216,7 @@ class PyIndex {
       }
     }
     const std::size_t total = ids.size();
-    return py::make_tuple(ids_array(std::move(offsets), m + 1, 0), ids_array(std::move(ids), total, 0),
-                          doubles_array(dist, total, 0));
+    return py::make_tuple(to_array(offsets, m + 1, 0), to_array(ids, total, 0), to_array(dist, total, 0));
   }
 
   /// Seconds the C++ loop of nearest / knn / within takes on `queries`
@@ -235,17 +229,19 @@ class PyIndex {
     py::gil_scoped_release release;
     std::vector<Neighbor> out;
     std::size_t reported = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t i = 0; i < m; ++i) {
-      if (op == "nearest")
-        reported += index_->nearest(q + i * w)->id;
-      else if (op == "knn")
-        index_->nearest_k(q + i * w, static_cast<std::size_t>(arg), out);
-      else
-        index_->within(q + i * w, arg, out);
-      reported += out.size();
-    }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto loop = [&](auto&& one) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::size_t i = 0; i < m; ++i) {
+        one(q + i * w);
+        reported += out.size();
+      }
+      return std::chrono::steady_clock::now() - t0;
+    };
+    const auto elapsed = op == "nearest" ? loop([&](const double* x) { reported += index_->nearest(x)->id; })
+                         : op == "knn"
+                             ? loop([&](const double* x) { index_->nearest_k(x, static_cast<std::size_t>(arg), out); })
+                             : loop([&](const double* x) { index_->within(x, arg, out); });
+    const double s = std::chrono::duration<double>(elapsed).count();
     volatile std::size_t sink = reported;  // keep the loop
     (void)sink;
     return s;
@@ -265,7 +261,7 @@ class PyIndex {
       ids[2 * i + 1] = pairs[i].j;
       dist[i] = pairs[i].distance;
     }
-    return py::make_tuple(ids_array(std::move(ids), pairs.size(), 2), doubles_array(dist, pairs.size(), 0));
+    return py::make_tuple(to_array(ids, pairs.size(), 2), to_array(dist, pairs.size(), 0));
   }
 
  private:
@@ -274,9 +270,12 @@ class PyIndex {
   std::unique_ptr<NearestNeighbors> index_;
 };
 
+// A .cfg file or a scenario spec, loaded as `nncd collide` loads it.
 Problem load_problem(const std::string& problem) {
+  cli::ProblemArgs args;
   const bool file = problem.size() > 4 && problem.compare(problem.size() - 4, 4, ".cfg") == 0;
-  return file ? load_omplapp_problem(problem) : make_scenario(problem);
+  (file ? args.problem : args.scenario) = problem;
+  return args.load();
 }
 
 /// Whether each pose of `poses` is valid for `problem` (a .cfg file or a

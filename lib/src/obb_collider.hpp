@@ -88,7 +88,7 @@ class ObbCollider {
 
   const Vec3& mapped_centre(int i);  // the node's centre in a's frame, mapped once per query
   const Mapped& mapped_node(int i);  // ... and its axes
-  struct Pending {  // a node pair on the stack
+  struct Pending {                   // a node pair on the stack
     int a, b;
     bool spheres_overlap;  // its sphere test passed when it was pushed
   };
@@ -97,7 +97,7 @@ class ObbCollider {
   bool boxes_apart(int ia, int ib, TraversalCounts& counts);  // FCL's box test alone
   double sphere_overlap(int ia, int ib);  // reach^2 - centre distance^2: < 0 when the spheres are apart
   void push_children(std::pair<int, int> first, std::pair<int, int> second, TraversalCounts& counts);
-  void remember(int ia, int ib);                        // onto the next front
+  void remember(int ia, int ib);  // onto the next front
   const std::array<Vec3, 3>& mapped_triangle(int t);
   bool triangles_touch(int node_a, int node_b, TraversalCounts& counts);
 

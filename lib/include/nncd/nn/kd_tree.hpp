@@ -47,7 +47,7 @@ namespace nncd {
 enum class KdBounds { kAuto, kSplitPlanes, kTightBoxes };
 
 struct KdTreeOptions {
-  int leaf_size = 12;  // most states in a leaf; >= 1
+  int leaf_size = 12;                 // most states in a leaf; >= 1
   KdBounds bounds = KdBounds::kAuto;  // kAuto: tight boxes iff an SO(3) atom
 };
 
@@ -273,8 +273,7 @@ class KdTree final : public NearestNeighbors {
 
   // Builds the subtree over ids[begin, end) (coords parallel to ids) and
   // returns its root. Reorders both ranges.
-  int build_subtree(std::vector<Id>& ids, std::vector<double>& coords, std::size_t begin, std::size_t end,
-                    int parent) {
+  int build_subtree(std::vector<Id>& ids, std::vector<double>& coords, std::size_t begin, std::size_t end, int parent) {
     const std::size_t count = end - begin;
     // The box and the coordinate of largest weighted spread.
     std::vector<double> box_lo(dim_, std::numeric_limits<double>::infinity());
@@ -332,8 +331,7 @@ class KdTree final : public NearestNeighbors {
     return node;
   }
 
-  void finish_node(int node, const std::vector<double>& box_lo, const std::vector<double>& box_hi,
-                   std::size_t count) {
+  void finish_node(int node, const std::vector<double>& box_lo, const std::vector<double>& box_hi, std::size_t count) {
     std::copy(box_lo.begin(), box_lo.end(), lo(node));
     std::copy(box_hi.begin(), box_hi.end(), hi(node));
     nodes_[node].count = count;
@@ -361,9 +359,12 @@ class KdTree final : public NearestNeighbors {
     free_subtree(node);
     const int fresh = ids.empty() ? new_leaf(parent) : build_subtree(ids, coords, 0, ids.size(), parent);
     if (ids.empty()) nodes_[fresh].count = 0;
-    if (parent == kNone) root_ = fresh;
-    else if (nodes_[parent].left == node) nodes_[parent].left = fresh;
-    else nodes_[parent].right = fresh;
+    if (parent == kNone)
+      root_ = fresh;
+    else if (nodes_[parent].left == node)
+      nodes_[parent].left = fresh;
+    else
+      nodes_[parent].right = fresh;
   }
 
   void collect(int node, std::vector<Id>& ids, std::vector<double>& coords) const {
@@ -430,9 +431,11 @@ class KdTree final : public NearestNeighbors {
   double atom_bound(int a, double acc_plus, double acc_minus) const {
     if constexpr (kSingleL2) return acc_plus;
     switch (atom_kind_[a]) {
-      case AtomKind::kEuclideanL2: return squared_ ? acc_plus : atom_weight_[a] * std::sqrt(acc_plus);
+      case AtomKind::kEuclideanL2:
+        return squared_ ? acc_plus : atom_weight_[a] * std::sqrt(acc_plus);
       case AtomKind::kEuclideanL1:
-      case AtomKind::kSO2: return atom_weight_[a] * acc_plus;
+      case AtomKind::kSO2:
+        return atom_weight_[a] * acc_plus;
       case AtomKind::kSO3: {
         const double chord = std::sqrt(std::max(0.0, std::min(acc_plus, acc_minus)));
         return atom_weight_[a] * std::max(0.0, 2.0 * std::asin(std::min(1.0, 0.5 * chord)) - 5e-8);
@@ -516,12 +519,14 @@ class KdTree final : public NearestNeighbors {
     if (second.total < first.total) std::swap(first, second);
     for (const Side* sd : {&first, &second}) {
       if (beyond(sd->total, bound())) return;  // sides are in increasing order
-      const double saved[] = {c.gap_plus[dim], c.gap_minus[dim], c.acc_plus[a], c.acc_minus[a], c.part[a],
-                              c.so2_lo[dim], c.so2_hi[dim]};
+      const double saved[] = {c.gap_plus[dim], c.gap_minus[dim], c.acc_plus[a], c.acc_minus[a],
+                              c.part[a],       c.so2_lo[dim],    c.so2_hi[dim]};
       c.gap_plus[dim] = sd->gap_plus, c.gap_minus[dim] = sd->gap_minus;
       c.acc_plus[a] = sd->acc_plus, c.acc_minus[a] = sd->acc_minus, c.part[a] = sd->part;
-      if (sd->node == n.left) c.so2_hi[dim] = s;
-      else c.so2_lo[dim] = s;
+      if (sd->node == n.left)
+        c.so2_hi[dim] = s;
+      else
+        c.so2_lo[dim] = s;
       descend(sd->node, sd->total, c, bound, scan);
       c.gap_plus[dim] = saved[0], c.gap_minus[dim] = saved[1];
       c.acc_plus[a] = saved[2], c.acc_minus[a] = saved[3], c.part[a] = saved[4];
@@ -530,29 +535,33 @@ class KdTree final : public NearestNeighbors {
   }
 
   void search_k(int node, const double* q, KBest& best) const {
-    descend(node, 0.0, cursor(q), [&] { return best.bound(); }, [&](const Leaf& leaf) {
-      const double* x = leaf.coords.data();
-      double bound = best.bound();
-      for (std::size_t i = 0; i < leaf.ids.size(); ++i, x += dim_) {
-        const double d = space_.distance_within(q, x, bound);
-        if (d <= bound) {  // most candidates fail here, before the heap
-          best.offer(leaf.ids[i], d);
-          bound = best.bound();
-        }
-      }
-      stats_.dist_evals += leaf.ids.size();
-    });
+    descend(
+        node, 0.0, cursor(q), [&] { return best.bound(); },
+        [&](const Leaf& leaf) {
+          const double* x = leaf.coords.data();
+          double bound = best.bound();
+          for (std::size_t i = 0; i < leaf.ids.size(); ++i, x += dim_) {
+            const double d = space_.distance_within(q, x, bound);
+            if (d <= bound) {  // most candidates fail here, before the heap
+              best.offer(leaf.ids[i], d);
+              bound = best.bound();
+            }
+          }
+          stats_.dist_evals += leaf.ids.size();
+        });
   }
 
   void search_r(int node, const double* q, double r, std::vector<Neighbor>& out) const {
-    descend(node, 0.0, cursor(q), [r] { return r; }, [&](const Leaf& leaf) {
-      const double* x = leaf.coords.data();
-      for (std::size_t i = 0; i < leaf.ids.size(); ++i, x += dim_) {
-        const double d = space_.distance_within(q, x, r);
-        if (d <= r) out.push_back({leaf.ids[i], d});
-      }
-      stats_.dist_evals += leaf.ids.size();
-    });
+    descend(
+        node, 0.0, cursor(q), [r] { return r; },
+        [&](const Leaf& leaf) {
+          const double* x = leaf.coords.data();
+          for (std::size_t i = 0; i < leaf.ids.size(); ++i, x += dim_) {
+            const double d = space_.distance_within(q, x, r);
+            if (d <= r) out.push_back({leaf.ids[i], d});
+          }
+          stats_.dist_evals += leaf.ids.size();
+        });
   }
 
   // Pairs between leaf a and the leaves below `node` with index >= a.
@@ -583,11 +592,11 @@ class KdTree final : public NearestNeighbors {
   KdTreeOptions options_;
   int dim_;
   std::vector<double> coordinate_weight_;
-  std::vector<int> coord_atom_;          // atom of each coordinate
+  std::vector<int> coord_atom_;  // atom of each coordinate
   std::vector<AtomKind> atom_kind_;
   std::vector<double> atom_weight_;
-  bool squared_ = false;                 // one L2 atom: split-plane bounds are squared
-  bool tight_ = false;                   // bound with tight boxes, not split planes
+  bool squared_ = false;  // one L2 atom: split-plane bounds are squared
+  bool tight_ = false;    // bound with tight boxes, not split planes
   std::vector<Node> nodes_;
   std::vector<double> boxes_;  // per node: lo[dim_], hi[dim_]
   std::vector<Leaf> leaves_;
