@@ -50,8 +50,10 @@ class Printer {
     if (!json_) out_ << "i,j,dist\n";
   }
   void pair(const NeighborPair& p) {
-    if (json_) out_ << "{\"i\":" << p.i << ",\"j\":" << p.j << ",\"dist\":" << number(p.distance) << "}\n";
-    else out_ << p.i << ',' << p.j << ',' << number(p.distance) << '\n';
+    if (json_)
+      out_ << "{\"i\":" << p.i << ",\"j\":" << p.j << ",\"dist\":" << number(p.distance) << "}\n";
+    else
+      out_ << p.i << ',' << p.j << ',' << number(p.distance) << '\n';
   }
 
  private:

@@ -35,7 +35,8 @@ int run_radius(const RadiusArgs& args, std::ostream& out) {
   const SpaceSpec spec = parse_space_spec(args.space);
   const std::vector<Atom> atoms = spec.atoms();
   const double n = static_cast<double>(args.n);
-  const ConnectionRadius radius = connection_radius(atoms, n, args.eta, args.has_free_measure ? args.free_measure : -1.0);
+  const ConnectionRadius radius =
+      connection_radius(atoms, n, args.eta, args.has_free_measure ? args.free_measure : -1.0);
 
   nlohmann::ordered_json json;
   json["space"] = spec.to_string();

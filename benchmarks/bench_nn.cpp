@@ -14,16 +14,16 @@
 namespace nncd::bench {
 namespace {
 
-const std::vector<std::string> kSpaces = {"R2", "R3", "R6", "R9", "R12", "R16", "R32",
-                                          "SO3", "SE2", "SE3", "SE3^2", "SE2^8"};
+const std::vector<std::string> kSpaces = {"R2",  "R3",  "R6",  "R9",  "R12",   "R16",
+                                          "R32", "SO3", "SE2", "SE3", "SE3^2", "SE2^8"};
 const std::vector<int> kSizes = {1000, 10000, 100000};
 // Queries whose work the counters report (the same ones on every machine).
 constexpr int kCountedQueries = 16;
 
 enum class Op { kNearest, kKNearest, kWithin, kAllPairs, kBuild, kInsert };
-const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"},   {Op::kKNearest, "KNearest"},
-                                                      {Op::kWithin, "Within"},     {Op::kAllPairs, "AllPairs"},
-                                                      {Op::kBuild, "Build"},       {Op::kInsert, "Insert"}};
+const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"}, {Op::kKNearest, "KNearest"},
+                                                      {Op::kWithin, "Within"},   {Op::kAllPairs, "AllPairs"},
+                                                      {Op::kBuild, "Build"},     {Op::kInsert, "Insert"}};
 
 // The built index of the benchmark group being run, kept across its ops.
 NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data) {
@@ -54,11 +54,20 @@ void run_query(benchmark::State& state, const std::string& backend, const std::s
   auto query = [&](std::size_t i) {
     const double* q = data.queries[static_cast<Id>(i % kQueryPool)];
     switch (op) {
-      case Op::kNearest: benchmark::DoNotOptimize(index.nearest(q)); break;
-      case Op::kKNearest: index.nearest_k(q, static_cast<std::size_t>(data.k_n), out); break;
-      case Op::kWithin: index.within(q, data.r_n, out); break;
-      case Op::kAllPairs: index.all_pairs_within(data.r_n, pairs); break;
-      default: break;
+      case Op::kNearest:
+        benchmark::DoNotOptimize(index.nearest(q));
+        break;
+      case Op::kKNearest:
+        index.nearest_k(q, static_cast<std::size_t>(data.k_n), out);
+        break;
+      case Op::kWithin:
+        index.within(q, data.r_n, out);
+        break;
+      case Op::kAllPairs:
+        index.all_pairs_within(data.r_n, pairs);
+        break;
+      default:
+        break;
     }
     benchmark::DoNotOptimize(out.data());
     benchmark::DoNotOptimize(pairs.data());
@@ -133,14 +142,17 @@ const bool registered = [] {
           const std::string b = backend, s = spec;
           auto* registered_benchmark = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
             try {
-              if (o == Op::kBuild || o == Op::kInsert) run_construction(state, b, s, size, o);
-              else run_query(state, b, s, size, o);
+              if (o == Op::kBuild || o == Op::kInsert)
+                run_construction(state, b, s, size, o);
+              else
+                run_query(state, b, s, size, o);
             } catch (const std::exception& e) {  // one bad family must not end the run
               state.SkipWithError(e.what());
             }
           });
           registered_benchmark->Unit(benchmark::kMicrosecond);
-          if (o == Op::kAllPairs || o == Op::kBuild || o == Op::kInsert) registered_benchmark->Unit(benchmark::kMillisecond);
+          if (o == Op::kAllPairs || o == Op::kBuild || o == Op::kInsert)
+            registered_benchmark->Unit(benchmark::kMillisecond);
         }
   return true;
 }();

@@ -32,8 +32,8 @@ void distance_loop(benchmark::State& state, const S& space) {
 }
 
 const bool registered = [] {
-  const std::vector<std::string> specs = {"R2",   "R3",  "R6",  "R12",   "R32",   "R6/L1", "SO2",
-                                          "SO3",  "T3",  "SE2", "SE3",   "SE2^8", "SE3^2", "R2xSO2:0.5xR3"};
+  const std::vector<std::string> specs = {"R2",  "R3", "R6",  "R12", "R32",   "R6/L1", "SO2",
+                                          "SO3", "T3", "SE2", "SE3", "SE2^8", "SE3^2", "R2xSO2:0.5xR3"};
   for (const std::string& text : specs) {
     const nncd::SpaceSpec spec = nncd::parse_space_spec(text);
     benchmark::RegisterBenchmark(("Distance/typed/" + text).c_str(), [spec](benchmark::State& state) {

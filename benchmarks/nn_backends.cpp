@@ -10,7 +10,7 @@ namespace nncd::bench {
 const std::vector<std::string>& bench_backends() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> all = nn_backend_names();  // nncd's, then the peers
-    all.push_back("kd_tree_rnn");  // all pairs by n R-NN queries on kd_tree
+    all.push_back("kd_tree_rnn");                       // all pairs by n R-NN queries on kd_tree
     all.push_back("ompl_gnat");
     all.push_back("nanoflann");
     return all;

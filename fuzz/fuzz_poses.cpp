@@ -27,8 +27,8 @@ struct Case {
 std::vector<Case>& cases() {
   static std::vector<Case> all = [] {
     std::vector<Case> out;
-    for (const char* spec : {"hypercube:d=3,mu=0.3", "grid3d:cells=2", "random_polygons:polygons=3,robots=2",
-                             "cubicles:robots=1"}) {
+    for (const char* spec :
+         {"hypercube:d=3,mu=0.3", "grid3d:cells=2", "random_polygons:polygons=3,robots=2", "cubicles:robots=1"}) {
       Case c;
       c.problem = nncd::make_scenario(spec);
       c.atoms = nncd::parse_space_spec(c.problem.space).atoms();

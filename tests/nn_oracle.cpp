@@ -33,8 +33,13 @@ void expect_matches_oracle(const std::string& spec_text, const Backend& backend,
 
     const double r_n = o.n > 1 ? connection_radius(atoms, o.n, 1.0).r_n : 0.5;
     const std::vector<double> radii = {0.0, 0.25 * r_n, r_n, 2.0 * r_n, space.extent() * 1.01};
-    const std::vector<std::size_t> ks = {0, 1, 2, 7, static_cast<std::size_t>(k_n(space.dimension(), o.n + 2)),
-                                         static_cast<std::size_t>(o.n), static_cast<std::size_t>(o.n) + 3};
+    const std::vector<std::size_t> ks = {0,
+                                         1,
+                                         2,
+                                         7,
+                                         static_cast<std::size_t>(k_n(space.dimension(), o.n + 2)),
+                                         static_cast<std::size_t>(o.n),
+                                         static_cast<std::size_t>(o.n) + 3};
 
     auto compare_all = [&](const char* phase) {
       SCOPED_TRACE(phase);

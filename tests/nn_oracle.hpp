@@ -109,9 +109,9 @@ void expect_matches_oracle(const std::string& spec_text, const Backend& backend,
 /// (SE(2))^8, (SE(3))^2, mixed weights, L1, tori, robot powers.
 inline const std::vector<std::string>& oracle_specs() {
   static const std::vector<std::string> specs = {
-      "R1",        "R2",     "R3",     "R4",    "R6",          "R9",        "R12",          "R16",
-      "R32",       "R5/L1",  "SO2",    "SO3",   "SE2",         "SE3",       "SE3:1,0.3",    "SE2:2,0.1",
-      "SE2^8",     "SE3^2",  "T3:0.7", "R2^3",  "R3:0.5^2",    "SO3:2",     "SO2^2xSO3",    "R2:1xSO2:0.5xR3",
+      "R1",         "R2",     "R3",     "R4",   "R6",       "R9",    "R12",       "R16",
+      "R32",        "R5/L1",  "SO2",    "SO3",  "SE2",      "SE3",   "SE3:1,0.3", "SE2:2,0.1",
+      "SE2^8",      "SE3^2",  "T3:0.7", "R2^3", "R3:0.5^2", "SO3:2", "SO2^2xSO3", "R2:1xSO2:0.5xR3",
       "R3xSO3:0.1", "R1:5xT2"};
   return specs;
 }

@@ -57,12 +57,16 @@ inline Scene spatial_scene(int robots, int obstacles, std::uint64_t seed) {
   for (int r = 0; r < robots; ++r) {
     Geometry robot;
     switch (r % 3) {
-      case 0: robot.add_box(Vec3(-0.6, -0.3, -0.2), Vec3(0.6, 0.3, 0.2)); break;
+      case 0:
+        robot.add_box(Vec3(-0.6, -0.3, -0.2), Vec3(0.6, 0.3, 0.2));
+        break;
       case 1:
         robot.add_box(Vec3(-0.5, -0.1, -0.1), Vec3(0.5, 0.1, 0.1));
         robot.add_box(Vec3(-0.5, 0.1, -0.1), Vec3(-0.3, 0.8, 0.1));
         break;
-      default: robot.add_mesh(blob_mesh(rng, 0.6)); break;
+      default:
+        robot.add_mesh(blob_mesh(rng, 0.6));
+        break;
     }
     scene.robots.push_back(std::move(robot));
   }

@@ -32,13 +32,12 @@ TEST_P(KdTreeOracle, EmptyAndSingleton) {
   test::expect_matches_oracle(GetParam(), kd_maker(4), {.n = 1, .queries = 5, .seed = 9, .incremental = true});
 }
 
-INSTANTIATE_TEST_SUITE_P(AllSpaces, KdTreeOracle, ::testing::ValuesIn(test::oracle_specs()),
-                         [](const auto& info) {
-                           std::string name = info.param;
-                           for (char& c : name)
-                             if (!isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return name;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllSpaces, KdTreeOracle, ::testing::ValuesIn(test::oracle_specs()), [](const auto& info) {
+  std::string name = info.param;
+  for (char& c : name)
+    if (!isalnum(static_cast<unsigned char>(c))) c = '_';
+  return name;
+});
 
 TEST(KdTree, StaysBalancedUnderSortedInsertion) {
   RealVector space(2);

@@ -36,9 +36,9 @@ std::vector<std::string> split_on(const std::string& text, const std::string& se
 
 struct ParsedPlanner {
   std::string name;
-  std::vector<std::string> common;                               // "name = value" lines
-  std::vector<std::pair<std::string, std::string>> columns;      // SQL column name, type
-  std::vector<std::vector<std::optional<std::string>>> runs;     // NULL for "", nan, inf
+  std::vector<std::string> common;                            // "name = value" lines
+  std::vector<std::pair<std::string, std::string>> columns;   // SQL column name, type
+  std::vector<std::vector<std::optional<std::string>>> runs;  // NULL for "", nan, inf
   std::vector<std::pair<std::string, std::string>> progress_columns;
   std::vector<std::vector<std::vector<std::optional<std::string>>>> progress;
 };
@@ -91,8 +91,8 @@ class Reader {
     log.seed = required({{-2, "random"}, {-1, "seed"}}, 0, "random seed");
     log.time_limit = std::stod(required({{-3, "seconds"}, {-2, "per"}, {-1, "run"}}, 0, "time limit"));
     log.memory_limit = std::stod(required({{-3, "MB"}, {-2, "per"}, {-1, "run"}}, 0, "memory limit"));
-    if (auto t = tokens(peek()); t.size() >= 3 && t[t.size() - 3] == "runs" && t[t.size() - 2] == "per" &&
-                                 t.back() == "planner") {
+    if (auto t = tokens(peek());
+        t.size() >= 3 && t[t.size() - 3] == "runs" && t[t.size() - 2] == "per" && t.back() == "planner") {
       log.run_count = to_long(t[0]);
       next();
     }
@@ -277,9 +277,9 @@ TEST(OmplBenchmarkLog, ReadsBackAsOmplsScriptReadsIt) {
   const ParsedPlanner& a = log.planners[0];
   EXPECT_EQ(a.name, "geometric_sPRMstar");
   EXPECT_EQ(a.common, (std::vector<std::string>{"connect = rnn", "nn backend = kd_tree"}));  // sorted
-  const std::vector<std::pair<std::string, std::string>> columns = {
-      {"best_cost", "REAL"}, {"chi", "REAL"}, {"nn_count", "INTEGER"},
-      {"solved", "BOOLEAN"}, {"status", "ENUM"}, {"time", "REAL"}};
+  const std::vector<std::pair<std::string, std::string>> columns = {{"best_cost", "REAL"},   {"chi", "REAL"},
+                                                                    {"nn_count", "INTEGER"}, {"solved", "BOOLEAN"},
+                                                                    {"status", "ENUM"},      {"time", "REAL"}};
   EXPECT_EQ(a.columns, columns);
   ASSERT_EQ(a.runs.size(), 2u);
   using Row = std::vector<std::optional<std::string>>;
@@ -289,8 +289,8 @@ TEST(OmplBenchmarkLog, ReadsBackAsOmplsScriptReadsIt) {
 
   const ParsedPlanner& b = log.planners[1];
   EXPECT_TRUE(b.common.empty());
-  EXPECT_EQ(b.progress_columns, (std::vector<std::pair<std::string, std::string>>{{"time", "REAL"},
-                                                                                   {"best_cost", "REAL"}}));
+  EXPECT_EQ(b.progress_columns,
+            (std::vector<std::pair<std::string, std::string>>{{"time", "REAL"}, {"best_cost", "REAL"}}));
   ASSERT_EQ(b.progress.size(), 1u);
   EXPECT_EQ(b.progress[0], (std::vector<Row>{{"0.1", "5"}, {"0.2", std::nullopt}}));
   EXPECT_EQ(text.substr(text.size() - 2), ".\n");

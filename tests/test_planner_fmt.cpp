@@ -44,7 +44,6 @@ namespace {
 
 using namespace testing_planners;
 
-
 enum class Planner { kFmt, kMplb, kSprm };
 
 const char* planner_name(Planner p) {
@@ -221,20 +220,19 @@ INSTANTIATE_TEST_SUITE_P(
 // fixed n; measured: FMT* rnn fails cubicles at n = 2000 seed 1), hence up
 // to three seeds. MPLB's A* order blocks more often (mplb.hpp): with K-NN in
 // cubicles it needs n = 3000 (n = 1000: first solved at seed 6).
-INSTANTIATE_TEST_SUITE_P(Scenes, FmtSolves,
-                         testing::Combine(testing::Values(Planner::kFmt, Planner::kMplb),
-                                          testing::Values(Connection::kRadius),
-                                          testing::Values(Case{"cubicles:robots=1", 1000, 0.002, 3},
-                                                          Case{"grid3d:cells=1", 4000, 0.01, 3})),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, FmtSolves,
+    testing::Combine(testing::Values(Planner::kFmt, Planner::kMplb), testing::Values(Connection::kRadius),
+                     testing::Values(Case{"cubicles:robots=1", 1000, 0.002, 3}, Case{"grid3d:cells=1", 4000, 0.01, 3})),
+    case_name);
 
 // One planar robot among ten random polygons (SE(2)): every scheme.
-INSTANTIATE_TEST_SUITE_P(Polygons, FmtSolves,
-                         testing::Combine(testing::Values(Planner::kFmt, Planner::kMplb),
-                                          testing::Values(Connection::kRadius, Connection::kKNearest,
-                                                          Connection::kRadiusHeuristic),
-                                          testing::Values(Case{"random_polygons:robots=1,polygons=10", 1000, 0.002, 3})),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(
+    Polygons, FmtSolves,
+    testing::Combine(testing::Values(Planner::kFmt, Planner::kMplb),
+                     testing::Values(Connection::kRadius, Connection::kKNearest, Connection::kRadiusHeuristic),
+                     testing::Values(Case{"random_polygons:robots=1,polygons=10", 1000, 0.002, 3})),
+    case_name);
 INSTANTIATE_TEST_SUITE_P(ScenesFmtKnn, FmtSolves,
                          testing::Combine(testing::Values(Planner::kFmt), testing::Values(Connection::kKNearest),
                                           testing::Values(Case{"cubicles:robots=1", 1000, 0.002, 3},
@@ -245,7 +243,6 @@ INSTANTIATE_TEST_SUITE_P(ScenesMplbKnn, FmtSolves,
                                           testing::Values(Case{"cubicles:robots=1", 3000, 0.002, 3},
                                                           Case{"grid3d:cells=1", 4000, 0.01, 3})),
                          case_name);
-
 
 // ---- brute-force references (R^d) --------------------------------------------
 
@@ -383,7 +380,10 @@ TEST(FmtStar, NeverBeatsSprmsOptimumOnTheSameSamples) {
   for (Connection connection : {Connection::kRadius, Connection::kKNearest})
     for (const char* spec : {"hypercube:d=2,mu=0.25", "hypercube:d=4,mu=0.25"})
       for (std::uint64_t seed : {1, 3, 5}) {
-        SCOPED_TRACE(std::string(spec).append(" ").append(connection_name(connection)).append(" seed ")
+        SCOPED_TRACE(std::string(spec)
+                         .append(" ")
+                         .append(connection_name(connection))
+                         .append(" seed ")
                          .append(std::to_string(seed)));
         const Problem problem = make_scenario(spec);
         const PlannerOptions options = options_for(600, connection, seed);
@@ -611,7 +611,8 @@ TEST(FmtExpansion, NewVerticesOpenOnlyAfterTheirExpansionStep) {
   // From 0: 2 (cost 1) and 3 (cost 2.5); 3 would be cheaper via 2 (1 + 1) but
   // 2 is not open yet when 3 is connected, so 3 keeps its direct edge.
   const FmtGraph g = graph_of(4, {{0, 2, 1.0}, {0, 3, 2.5}, {2, 3, 1.0}, {3, 1, 1.0}});
-  const FmtTree tree = fmt_expand(4, g, [](VertexId, VertexId) { return true; }, FmtGuide{}, Deadline(0));
+  const FmtTree tree = fmt_expand(
+      4, g, [](VertexId, VertexId) { return true; }, FmtGuide{}, Deadline(0));
   ASSERT_TRUE(tree.solved);
   EXPECT_DOUBLE_EQ(tree.cost[3], 2.5);
   EXPECT_EQ(tree.parent[3], 0u);
@@ -714,8 +715,7 @@ TEST(Fmt, RadiusIsTheVolumeModulesRn) {
           options.connection = Connection::kRadiusHeuristic;
           const PlanRun heuristic = run_planner(planner, problem, options);
           // The projection only where it enlarges the ball (connection.hpp).
-          EXPECT_EQ(heuristic.result.radius,
-                    r.heuristic_applies && r.heuristic_r_n > r.r_n ? r.heuristic_r_n : r.r_n);
+          EXPECT_EQ(heuristic.result.radius, r.heuristic_applies && r.heuristic_r_n > r.r_n ? r.heuristic_r_n : r.r_n);
           options.free_measure = 0.5 * space.measure();
           const PlanRun measured = run_planner(planner, problem, options);
           const ConnectionRadius rm = connection_radius(space.atoms(), n, eta, options.free_measure);
@@ -769,7 +769,8 @@ TEST(Fmt, TimeLimitStopsEarly) {
   const Deadline passed(1e-9);
   while (!passed.passed()) {
   }
-  const FmtTree tree = fmt_expand(3, g, [](VertexId, VertexId) { return true; }, FmtGuide{}, passed);
+  const FmtTree tree = fmt_expand(
+      3, g, [](VertexId, VertexId) { return true; }, FmtGuide{}, passed);
   EXPECT_FALSE(tree.solved);
   EXPECT_EQ(tree.expanded, 0u);
 }

@@ -36,11 +36,9 @@
 
 namespace nncd {
 
-
 namespace {
 
 using namespace testing_planners;
-
 
 enum class Planner { kSprm, kLazy };
 
@@ -130,12 +128,12 @@ INSTANTIATE_TEST_SUITE_P(
 // leaves too little free space for a small roadmap in cubicles, hence 0.2%
 // there. On SE(3) the Sec. 5.3 radius (of R^3 alone) is below r_n and leaves
 // these small roadmaps disconnected, so the heuristic is not asked to solve.
-INSTANTIATE_TEST_SUITE_P(Scenes, PrmSolves,
-                         testing::Combine(testing::Values(Planner::kSprm, Planner::kLazy),
-                                          testing::Values(Connection::kRadius, Connection::kKNearest, Connection::kRadiusHeuristic),
-                                          testing::Values(Case{"cubicles:robots=1", 1000, 0.002},
-                                                          Case{"grid3d:cells=1", 4000, 0.01})),
-                         case_name);
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, PrmSolves,
+    testing::Combine(testing::Values(Planner::kSprm, Planner::kLazy),
+                     testing::Values(Connection::kRadius, Connection::kKNearest, Connection::kRadiusHeuristic),
+                     testing::Values(Case{"cubicles:robots=1", 1000, 0.002}, Case{"grid3d:cells=1", 4000, 0.01})),
+    case_name);
 
 // One planar robot among ten random polygons (SE(2), the paper's Fig. 2b
 // family with one robot): every connection scheme.
@@ -389,7 +387,8 @@ TEST(Prm, RadiusIsTheVolumeModulesRn) {
         options.free_measure = 0.5 * space.measure();
         const PlanRun measured = run_planner(Planner::kSprm, problem, options);
         const ConnectionRadius rm = connection_radius(space.atoms(), n, eta, options.free_measure);
-        EXPECT_EQ(measured.result.radius, rm.heuristic_applies && rm.heuristic_r_n > rm.r_n ? rm.heuristic_r_n : rm.r_n);
+        EXPECT_EQ(measured.result.radius,
+                  rm.heuristic_applies && rm.heuristic_r_n > rm.r_n ? rm.heuristic_r_n : rm.r_n);
       }
     });
   }

@@ -317,8 +317,7 @@ void check_timed_motion() {
   EXPECT_GE(p.time(Primitive::kCd), p.time(Primitive::kCdInLp));
   EXPECT_GE(p.time(Primitive::kLp), p.time(Primitive::kCdInLp) * (Mode == CdTiming::kBatch ? 0.5 : 1.0));
   std::printf("%s: lp %.1f ns/motion, cd_in_lp %.1f ns/call, cd %.1f ns/call\n",
-              Mode == CdTiming::kBatch ? "batch" : "call by call",
-              p.time(Primitive::kLp) / 300 * 1e9,
+              Mode == CdTiming::kBatch ? "batch" : "call by call", p.time(Primitive::kLp) / 300 * 1e9,
               p.time(Primitive::kCdInLp) / static_cast<double>(p.count(Primitive::kCdInLp)) * 1e9,
               p.cd_seconds() / static_cast<double>(p.count(Primitive::kCd)) * 1e9);
 }

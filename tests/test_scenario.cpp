@@ -314,10 +314,10 @@ TEST(ScenarioSpec, DefaultsAndCanonicalNames) {
 }
 
 TEST(ScenarioSpec, CanonicalNamesRoundTrip) {
-  for (const char* spec : {"hypercube", "hypercube:d=64,mu=0.3", "hypercube:mu=0", "grid3d:cells=3,jitter=0.1,seed=4",
-                           "grid3d:jitter=0", "random_polygons:polygons=20,robots=8", "random_polygons:robots=3,seed=5",
-                           "cubicles:robots=1", "cubicles:robots=6", "cubicles:robots=4,furniture=0",
-                           "cubicles:furniture=1"}) {
+  for (const char* spec :
+       {"hypercube", "hypercube:d=64,mu=0.3", "hypercube:mu=0", "grid3d:cells=3,jitter=0.1,seed=4", "grid3d:jitter=0",
+        "random_polygons:polygons=20,robots=8", "random_polygons:robots=3,seed=5", "cubicles:robots=1",
+        "cubicles:robots=6", "cubicles:robots=4,furniture=0", "cubicles:furniture=1"}) {
     const Problem p = make_scenario(spec);
     const Problem q = make_scenario(p.name);
     EXPECT_TRUE(same_problem(p, q)) << spec << " -> " << p.name;

@@ -316,19 +316,32 @@ TEST(Dispatch, PicksTheTypedSpace) {
   auto kind = [](const char* text) {
     return with_space(parse_space_spec(text), [](const auto& s) -> std::string {
       using S = std::decay_t<decltype(s)>;
-      if constexpr (std::is_same_v<S, RealVector>) return "RealVector";
-      else if constexpr (std::is_same_v<S, RealVectorL1>) return "RealVectorL1";
-      else if constexpr (std::is_same_v<S, SO2>) return "SO2";
-      else if constexpr (std::is_same_v<S, SO3>) return "SO3";
-      else if constexpr (std::is_same_v<S, SE2>) return "SE2";
-      else if constexpr (std::is_same_v<S, SE3>) return "SE3";
-      else if constexpr (std::is_same_v<S, Torus>) return "Torus";
-      else if constexpr (std::is_same_v<S, Power<SE2>>) return "SE2^m";
-      else if constexpr (std::is_same_v<S, Power<SE3>>) return "SE3^m";
-      else if constexpr (std::is_same_v<S, Power<Euclidean<2>>>) return "R2^m";
-      else if constexpr (std::is_same_v<S, Power<Euclidean<3>>>) return "R3^m";
-      else if constexpr (std::is_same_v<S, CompoundSpace>) return "Compound";
-      else return "?";
+      if constexpr (std::is_same_v<S, RealVector>)
+        return "RealVector";
+      else if constexpr (std::is_same_v<S, RealVectorL1>)
+        return "RealVectorL1";
+      else if constexpr (std::is_same_v<S, SO2>)
+        return "SO2";
+      else if constexpr (std::is_same_v<S, SO3>)
+        return "SO3";
+      else if constexpr (std::is_same_v<S, SE2>)
+        return "SE2";
+      else if constexpr (std::is_same_v<S, SE3>)
+        return "SE3";
+      else if constexpr (std::is_same_v<S, Torus>)
+        return "Torus";
+      else if constexpr (std::is_same_v<S, Power<SE2>>)
+        return "SE2^m";
+      else if constexpr (std::is_same_v<S, Power<SE3>>)
+        return "SE3^m";
+      else if constexpr (std::is_same_v<S, Power<Euclidean<2>>>)
+        return "R2^m";
+      else if constexpr (std::is_same_v<S, Power<Euclidean<3>>>)
+        return "R3^m";
+      else if constexpr (std::is_same_v<S, CompoundSpace>)
+        return "Compound";
+      else
+        return "?";
     });
   };
   EXPECT_EQ(kind("R6"), "RealVector");
@@ -348,8 +361,8 @@ TEST(Dispatch, PicksTheTypedSpace) {
 }
 
 TEST(Dispatch, TypedSpaceMatchesTheSpecAtoms) {
-  for (const char* text : {"R6", "R4/L1", "SO3", "SE2", "SE3:1,0.5", "T3:0.2", "SE2^8", "SE3:2,0.1^2", "R2^4",
-                           "R3:2^2", "R2:1xSO2:0.5xR3", "SO3:2", "R5:3"}) {
+  for (const char* text : {"R6", "R4/L1", "SO3", "SE2", "SE3:1,0.5", "T3:0.2", "SE2^8", "SE3:2,0.1^2", "R2^4", "R3:2^2",
+                           "R2:1xSO2:0.5xR3", "SO3:2", "R5:3"}) {
     const SpaceSpec spec = parse_space_spec(text);
     const CompoundSpace reference(spec.atoms());
     with_space(spec, [&](const auto& s) {

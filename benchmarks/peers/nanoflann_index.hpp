@@ -80,7 +80,9 @@ class NanoflannIndex final : public NearestNeighbors {
     std::size_t kdtree_get_point_count() const { return self->ids_.size(); }
     double kdtree_get_pt(std::size_t i, std::size_t d) const { return self->store()[self->ids_[i]][d]; }
     template <class Box>
-    bool kdtree_get_bbox(Box&) const { return false; }
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
   };
   using Metric = nanoflann::L2_Simple_Adaptor<double, Adaptor>;
   using StaticTree = nanoflann::KDTreeSingleIndexAdaptor<Metric, Adaptor, -1, std::size_t>;
@@ -88,8 +90,10 @@ class NanoflannIndex final : public NearestNeighbors {
 
   template <class Result>
   void find(Result& result, const double* q) const {
-    if (static_tree_) static_tree_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.0f, false));
-    else dynamic_tree_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.0f, false));
+    if (static_tree_)
+      static_tree_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.0f, false));
+    else
+      dynamic_tree_->findNeighbors(result, q, nanoflann::SearchParams(32, 0.0f, false));
   }
 
   int dim_;

@@ -102,7 +102,7 @@ class OmplAppFclChecker final : public Checker {
     return model;
   }
 
-  Scene scene_frame_;  // poses and bounds only
+  Scene scene_frame_;             // poses and bounds only
   std::unique_ptr<Model> world_;  // null for an empty world
   std::vector<std::unique_ptr<Model>> robots_;
 };

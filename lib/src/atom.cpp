@@ -9,10 +9,13 @@ namespace nncd {
 
 double Atom::extent() const {
   switch (kind) {
-    case AtomKind::kSO2: return std::numbers::pi;
-    case AtomKind::kSO3: return std::numbers::pi / 2.0;
+    case AtomKind::kSO2:
+      return std::numbers::pi;
+    case AtomKind::kSO3:
+      return std::numbers::pi / 2.0;
     case AtomKind::kEuclideanL2:
-    case AtomKind::kEuclideanL1: break;
+    case AtomKind::kEuclideanL1:
+      break;
   }
   double sum = 0.0;
   for (std::size_t i = 0; i < lower.size(); ++i) {
@@ -24,10 +27,13 @@ double Atom::extent() const {
 
 double Atom::measure() const {
   switch (kind) {
-    case AtomKind::kSO2: return 2.0 * std::numbers::pi;
-    case AtomKind::kSO3: return std::numbers::pi * std::numbers::pi;
+    case AtomKind::kSO2:
+      return 2.0 * std::numbers::pi;
+    case AtomKind::kSO3:
+      return std::numbers::pi * std::numbers::pi;
     case AtomKind::kEuclideanL2:
-    case AtomKind::kEuclideanL1: break;
+    case AtomKind::kEuclideanL1:
+      break;
   }
   double volume = 1.0;
   for (std::size_t i = 0; i < lower.size(); ++i) volume *= upper[i] - lower[i];
@@ -37,10 +43,18 @@ double Atom::measure() const {
 std::string Atom::spec() const {
   std::ostringstream out;
   switch (kind) {
-    case AtomKind::kEuclideanL2: out << 'R' << dim; break;
-    case AtomKind::kEuclideanL1: out << 'R' << dim << "/L1"; break;
-    case AtomKind::kSO2: out << "SO2"; break;
-    case AtomKind::kSO3: out << "SO3"; break;
+    case AtomKind::kEuclideanL2:
+      out << 'R' << dim;
+      break;
+    case AtomKind::kEuclideanL1:
+      out << 'R' << dim << "/L1";
+      break;
+    case AtomKind::kSO2:
+      out << "SO2";
+      break;
+    case AtomKind::kSO3:
+      out << "SO3";
+      break;
   }
   out << ':' << format_number(weight);
   return out.str();

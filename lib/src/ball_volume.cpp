@@ -48,8 +48,7 @@ class Piecewise {
   double operator()(double x) const {
     if (x < breaks_.front() || x > breaks_.back()) return 0.0;
     const auto it = std::upper_bound(breaks_.begin(), breaks_.end(), x);
-    const std::size_t k =
-        std::min<std::size_t>(static_cast<std::size_t>(it - breaks_.begin()), breaks_.size() - 1) - 1;
+    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - breaks_.begin()), breaks_.size() - 1) - 1;
     const double mid = 0.5 * (breaks_[k] + breaks_[k + 1]);
     const double half = 0.5 * (breaks_[k + 1] - breaks_[k]);
     const double s = (x - mid) / half;
@@ -172,8 +171,8 @@ PowerLaw fold_euclidean(const std::vector<Atom>& atoms) {
   for (const Atom& a : atoms) {
     if (a.compact()) continue;
     const int d = a.dim;
-    const double log_unit =
-        a.kind == AtomKind::kEuclideanL2 ? std::log(closed_form::unit_ball_l2(d)) : d * std::log(2.0) - std::lgamma(d + 1.0);
+    const double log_unit = a.kind == AtomKind::kEuclideanL2 ? std::log(closed_form::unit_ball_l2(d))
+                                                             : d * std::log(2.0) - std::lgamma(d + 1.0);
     law.log_c += log_unit - d * std::log(a.weight) + std::lgamma(d + 1.0);
     law.power += d;
   }

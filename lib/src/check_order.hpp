@@ -13,8 +13,8 @@ namespace nncd::detail {
 /// place(r) puts robot r at its pose in `state`; hits_world(r) and
 /// robots_hit(a, b) are the checker's tests, counting their own work.
 template <class Place, class HitsWorld, class RobotsHit>
-bool check_in_order(const Scene& frame, const double* state, CheckStats& stats, Place&& place,
-                    HitsWorld&& hits_world, RobotsHit&& robots_hit) {
+bool check_in_order(const Scene& frame, const double* state, CheckStats& stats, Place&& place, HitsWorld&& hits_world,
+                    RobotsHit&& robots_hit) {
   ++stats.calls;
   if (!frame.within_bounds(state)) {
     ++stats.out_of_bounds;

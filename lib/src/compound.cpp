@@ -26,8 +26,12 @@ CompoundSpace::CompoundSpace(std::vector<Atom> atoms) : atoms_(std::move(atoms))
         parts_.push_back(a.kind == AtomKind::kEuclideanL2 ? box(RealVector(a.dim)) : box(RealVectorL1(a.dim)));
         break;
       }
-      case AtomKind::kSO2: parts_.emplace_back(SO2()); break;
-      case AtomKind::kSO3: parts_.emplace_back(SO3()); break;
+      case AtomKind::kSO2:
+        parts_.emplace_back(SO2());
+        break;
+      case AtomKind::kSO3:
+        parts_.emplace_back(SO3());
+        break;
     }
   }
   state_size_ = offset;

@@ -23,8 +23,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "nncd/core/error.hpp"
 #include "box_scene_checks.hpp"
+#include "nncd/core/error.hpp"
 #include "nncd/scenario/scenario.hpp"
 
 namespace nncd {
@@ -117,8 +117,8 @@ Problem make_cubicles(const CubiclesParams& params) {
 
   Problem problem;
   // The default (furnished) keeps its historical name, without the key.
-  problem.name = std::string("cubicles:") + (params.furniture ? "" : "furniture=0,") +
-                 "robots=" + std::to_string(params.robots);
+  problem.name =
+      std::string("cubicles:") + (params.furniture ? "" : "furniture=0,") + "robots=" + std::to_string(params.robots);
   for (int i = 0; i < params.robots; ++i) {
     scene.robots.push_back(l_robot());
     // Sections row by row; start in the west bay upright, goal in the east

@@ -13,10 +13,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "box_scene_checks.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/core/rng.hpp"
-#include "box_scene_checks.hpp"
 #include "nncd/scenario/scenario.hpp"
 
 namespace nncd {

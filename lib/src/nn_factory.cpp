@@ -34,7 +34,7 @@ std::unique_ptr<NearestNeighbors> make_index(std::string_view backend, const S& 
   throw InputError("unknown NN backend '" + std::string(backend) + "' (expected one of: " + known + ")");
 }
 
-#define NNCD_INSTANTIATE_MAKE_INDEX(S)                                                                  \
+#define NNCD_INSTANTIATE_MAKE_INDEX(S)                                                                    \
   template std::unique_ptr<NearestNeighbors> make_index<S>(std::string_view, const S&, const StateStore&, \
                                                            const NnBackendOptions&);
 NNCD_FOR_EACH_DISPATCHED_SPACE(NNCD_INSTANTIATE_MAKE_INDEX)

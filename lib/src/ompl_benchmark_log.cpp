@@ -139,7 +139,9 @@ std::string ompl_type_name(OmplType type) {
 }
 
 OmplValue OmplValue::real(std::string name, double value) {
-  std::string text = std::isnan(value) ? "nan" : std::isinf(value) ? (value > 0 ? "inf" : "-inf") : format_number(value);
+  std::string text = std::isnan(value)   ? "nan"
+                     : std::isinf(value) ? (value > 0 ? "inf" : "-inf")
+                                         : format_number(value);
   return {std::move(name), OmplType::kReal, std::move(text)};
 }
 

@@ -96,16 +96,20 @@ void Profiler::forget(const void* owner) {
 
 // ------------------------------------------------------------ TimedChecker
 
-TimedChecker::TimedChecker(Checker& inner, Profiler& profiler, std::span<const double> probe_states,
-                           CdTiming timing, std::uint64_t seed)
+TimedChecker::TimedChecker(Checker& inner, Profiler& profiler, std::span<const double> probe_states, CdTiming timing,
+                           std::uint64_t seed)
     : inner_(inner), profiler_(profiler), rng_(seed) {
   const auto n = static_cast<std::size_t>(inner_.state_size());
   if (probe_states.size() % n != 0)
     throw std::invalid_argument("TimedChecker: probe states are not a whole number of states");
   if (profiler_.enabled()) {
     switch (timing) {
-      case CdTiming::kCallByCall: timed_each_ = true; break;
-      case CdTiming::kBatch: batch_ = true; break;
+      case CdTiming::kCallByCall:
+        timed_each_ = true;
+        break;
+      case CdTiming::kBatch:
+        batch_ = true;
+        break;
       case CdTiming::kAuto:
         if (!probe_states.empty()) {
           // A few hundred states, repeated to 1024 calls a pass: enough to

@@ -48,8 +48,10 @@ class SpecParser {
       c.base = SpecBase::kR;
       c.n = count("a dimension after 'R' (R3 is 3-dimensional Euclidean space)");
       if (accept('/')) {
-        if (accept_word("L1")) c.l1 = true;
-        else if (!accept_word("L2")) fail("expected 'L1' or 'L2' after '/'");
+        if (accept_word("L1"))
+          c.l1 = true;
+        else if (!accept_word("L2"))
+          fail("expected 'L1' or 'L2' after '/'");
       }
     } else if (accept('T')) {
       c.base = SpecBase::kTorus;
@@ -96,8 +98,7 @@ class SpecParser {
     skip_space();
     double value = 0.0;
     const auto result = std::from_chars(text_.data() + pos_, text_.data() + text_.size(), value);
-    if (result.ec != std::errc() || !std::isfinite(value) || !(value > 0.0))
-      fail("expected a positive finite weight");
+    if (result.ec != std::errc() || !std::isfinite(value) || !(value > 0.0)) fail("expected a positive finite weight");
     pos_ = static_cast<std::size_t>(result.ptr - text_.data());
     return value;
   }
@@ -120,8 +121,8 @@ class SpecParser {
 
   [[noreturn]] void fail(const std::string& expected) const {
     std::string found = at_end() ? std::string("the end") : "'" + std::string(1, text_[pos_]) + "'";
-    throw InputError("space spec '" + std::string(text_) + "': at position " + std::to_string(pos_ + 1) +
-                     " (found " + found + "): " + expected);
+    throw InputError("space spec '" + std::string(text_) + "': at position " + std::to_string(pos_ + 1) + " (found " +
+                     found + "): " + expected);
   }
 
   std::string_view text_;
@@ -137,8 +138,12 @@ std::vector<Atom> SpecComponent::atoms() const {
     case SpecBase::kR:
       out.push_back(euclidean(n, l1 ? AtomKind::kEuclideanL1 : AtomKind::kEuclideanL2, weights[0]));
       break;
-    case SpecBase::kSO2: out.push_back(Atom{AtomKind::kSO2, 1, weights[0], 0, {}, {}}); break;
-    case SpecBase::kSO3: out.push_back(Atom{AtomKind::kSO3, 3, weights[0], 0, {}, {}}); break;
+    case SpecBase::kSO2:
+      out.push_back(Atom{AtomKind::kSO2, 1, weights[0], 0, {}, {}});
+      break;
+    case SpecBase::kSO3:
+      out.push_back(Atom{AtomKind::kSO3, 3, weights[0], 0, {}, {}});
+      break;
     case SpecBase::kTorus:
       for (int i = 0; i < n; ++i) append_atoms(out, {Atom{AtomKind::kSO2, 1, weights[0], 0, {}, {}}}, 1.0);
       break;
@@ -164,12 +169,24 @@ std::string SpaceSpec::to_string() const {
   for (const SpecComponent& c : components) {
     if (!out.empty()) out += 'x';
     switch (c.base) {
-      case SpecBase::kR: out += 'R' + std::to_string(c.n) + (c.l1 ? "/L1" : ""); break;
-      case SpecBase::kSO2: out += "SO2"; break;
-      case SpecBase::kSO3: out += "SO3"; break;
-      case SpecBase::kTorus: out += 'T' + std::to_string(c.n); break;
-      case SpecBase::kSE2: out += "SE2"; break;
-      case SpecBase::kSE3: out += "SE3"; break;
+      case SpecBase::kR:
+        out += 'R' + std::to_string(c.n) + (c.l1 ? "/L1" : "");
+        break;
+      case SpecBase::kSO2:
+        out += "SO2";
+        break;
+      case SpecBase::kSO3:
+        out += "SO3";
+        break;
+      case SpecBase::kTorus:
+        out += 'T' + std::to_string(c.n);
+        break;
+      case SpecBase::kSE2:
+        out += "SE2";
+        break;
+      case SpecBase::kSE3:
+        out += "SE3";
+        break;
     }
     for (std::size_t i = 0; i < c.weights.size(); ++i) out += (i == 0 ? ':' : ',') + format_number(c.weights[i]);
     if (c.copies > 1) out += '^' + std::to_string(c.copies);

@@ -18,8 +18,7 @@ struct Builder {
 
   // Fills nodes[slot] for the part of the surface inside `cell` (closed),
   // held by `tris`, and builds its children.
-  void build(std::uint32_t slot, const Eigen::AlignedBox3d& cell, const std::vector<std::uint32_t>& tris,
-             int level) {
+  void build(std::uint32_t slot, const Eigen::AlignedBox3d& cell, const std::vector<std::uint32_t>& tris, int level) {
     Eigen::AlignedBox3d tight;
     for (std::uint32_t t : tris) tight.extend(boxes[t].intersection(cell));
     nodes[slot].centre = tight.center();

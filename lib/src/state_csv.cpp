@@ -41,14 +41,12 @@ StateStore read_states_csv(std::istream& in, const std::vector<Atom>& atoms, con
       double value = 0.0;
       const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
       if (token.empty() || ec != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
-        fail("expected a finite number as value " + std::to_string(count + 1) + ", found '" + std::string(token) +
-             "'");
+        fail("expected a finite number as value " + std::to_string(count + 1) + ", found '" + std::string(token) + "'");
       state[count++] = value;
       if (comma == std::string_view::npos) break;
       text = text.substr(comma + 1);
     }
-    if (count != size)
-      fail("expected " + std::to_string(size) + " numbers per state, found " + std::to_string(count));
+    if (count != size) fail("expected " + std::to_string(size) + " numbers per state, found " + std::to_string(count));
     for (const Atom& a : atoms) {
       double* x = state.data() + a.offset;
       if (a.kind == AtomKind::kSO2) x[0] = wrap_angle(x[0]);

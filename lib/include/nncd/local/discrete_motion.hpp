@@ -50,7 +50,9 @@ template <Space S, class C>
 class DiscreteMotionValidator {
  public:
   DiscreteMotionValidator(const S& space, C& checker, MotionSpacing spacing)
-      : space_(space), checker_(checker), segment_(spacing.segment_length(space.extent())),
+      : space_(space),
+        checker_(checker),
+        segment_(spacing.segment_length(space.extent())),
         scratch_(static_cast<std::size_t>(space.state_size())) {
     if (!(segment_ > 0.0) || !std::isfinite(segment_))
       throw std::invalid_argument("DiscreteMotionValidator: the spacing must be a positive length");

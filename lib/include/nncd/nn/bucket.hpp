@@ -13,8 +13,7 @@ namespace nncd {
 /// Removes entry `slot` by moving the last entry into it. Returns the id
 /// that now sits at `slot`, so the caller can update where it records it,
 /// or nothing when `slot` was the last entry.
-inline std::optional<Id> bucket_swap_remove(std::vector<Id>& ids, std::vector<double>& coords, int slot,
-                                            int dim) {
+inline std::optional<Id> bucket_swap_remove(std::vector<Id>& ids, std::vector<double>& coords, int slot, int dim) {
   const int last = static_cast<int>(ids.size()) - 1;
   std::optional<Id> moved;
   if (slot != last) {

@@ -281,7 +281,8 @@ class Gnat final : public NearestNeighbors {
     nodes_[root_].coords.reserve((ids.size() - 1) * dim_);
     for (std::size_t i = 1; i < ids.size(); ++i) append_to_bucket(root_, ids[i]);
     split_from(root_);
-    while (rebuild_size_ <= ids_.size() && rebuild_size_ < std::numeric_limits<std::size_t>::max() / 2) rebuild_size_ *= 2;
+    while (rebuild_size_ <= ids_.size() && rebuild_size_ < std::numeric_limits<std::size_t>::max() / 2)
+      rebuild_size_ *= 2;
   }
 
   // Rebuilds from the live states: drops the ghosts and rebalances.

@@ -28,8 +28,8 @@
 // (n_max), whether the heuristic projects and onto which factors: r_n falls
 // as n grows and r_X1 / r_n ~ n^(1/d - 1/d1) falls too, so a projection that
 // applies and enlarges at n_max does so at every smaller n, and an
-// incremental planner keeps one projection for its whole run. at(n) then gives the rule at n vertices in O(1) (a few pow
-// calls), the radius shrinking with n as Eq. 1 says.
+// incremental planner keeps one projection for its whole run. at(n) then gives the rule at n vertices in O(1) (a few
+// pow calls), the radius shrinking with n as Eq. 1 says.
 
 #include <algorithm>
 #include <cstddef>

@@ -117,12 +117,12 @@ struct FmtGuide {
 
 /// What an expansion built.
 struct FmtTree {
-  std::vector<double> cost;       // cost-to-come; infinity: not in the tree
-  std::vector<VertexId> parent;   // meaningful where cost is finite, start excepted
-  bool solved = false;            // the goal was reached (and popped)
-  std::size_t added = 0;          // vertices added besides the start = tree edges = valid LP calls
-  std::size_t expanded = 0;       // vertices z processed
-  std::size_t offers = 0;         // pairs (z, x), x unvisited: an upper bound on the LP calls
+  std::vector<double> cost;      // cost-to-come; infinity: not in the tree
+  std::vector<VertexId> parent;  // meaningful where cost is finite, start excepted
+  bool solved = false;           // the goal was reached (and popped)
+  std::size_t added = 0;         // vertices added besides the start = tree edges = valid LP calls
+  std::size_t expanded = 0;      // vertices z processed
+  std::size_t offers = 0;        // pairs (z, x), x unvisited: an upper bound on the LP calls
 };
 
 /// Runs the expansion over vertices 0 .. count - 1 from kStartVertex to

@@ -54,7 +54,6 @@ namespace nncd {
 
 enum class CdTiming { kAuto, kCallByCall, kBatch };
 
-
 /// One CD call by the accounting rule every CD wrapper shares (this file's
 /// TimedChecker, nncd/ompl's validity checker): counted in kCd, and in
 /// kCdInLp while in_lp; with `timed`, one clock pair around the check, the
@@ -76,8 +75,8 @@ bool record_cd_call(Profiler& profiler, bool in_lp, bool timed, F&& check) {
 
 class TimedChecker final : public Checker {
  public:
-  static constexpr double kBatchFactor = 25.0;      // batch below 25 x clock overhead
-  static constexpr std::size_t kReservoir = 4096;   // states kept for batch timing
+  static constexpr double kBatchFactor = 25.0;         // batch below 25 x clock overhead
+  static constexpr std::size_t kReservoir = 4096;      // states kept for batch timing
   static constexpr std::size_t kMinBatchCalls = 4096;  // calls per timed pass, at least
   static constexpr int kPasses = 20;
 

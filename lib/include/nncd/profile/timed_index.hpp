@@ -62,8 +62,12 @@ class TimedIndex final : public NearestNeighbors {
   bool exact() const override { return inner_.exact(); }
   bool supports(NnQuery q) const override { return inner_.supports(q); }
 
-  void build(std::span<const Id> ids) override { upkeep([&] { inner_.build(ids); }); }
-  void insert(Id id) override { upkeep([&] { inner_.insert(id); }); }
+  void build(std::span<const Id> ids) override {
+    upkeep([&] { inner_.build(ids); });
+  }
+  void insert(Id id) override {
+    upkeep([&] { inner_.insert(id); });
+  }
   bool remove(Id id) override {
     return upkeep([&] { return inner_.remove(id); });
   }

@@ -51,8 +51,7 @@ struct Problem {
   /// The checker of this problem; `kind` applies to rigid-body scenes (the
   /// hypercube has its own analytic checker). Throws InputError when the
   /// scene lacks the representation `kind` needs (no boxes, no convex parts).
-  std::unique_ptr<Checker> make_checker(CheckerKind kind = CheckerKind::kFcl,
-                                        const CheckerOptions& options = {}) const;
+  std::unique_ptr<Checker> make_checker(CheckerKind kind = CheckerKind::kFcl, const CheckerOptions& options = {}) const;
 
   /// Writes the geometry as Wavefront OBJ, robots at the start state, one
   /// object ("o") per body; the hypercube writes its first three axes.

@@ -62,8 +62,8 @@ struct RandomPolygonsParams {
 
 struct CubiclesParams {
   static constexpr int kMaxRobots = 6;
-  int robots = 2;          // 1..kMaxRobots, one per section
-  bool furniture = true;   // false: the walls and doorways only (no partitions, beams, desks)
+  int robots = 2;         // 1..kMaxRobots, one per section
+  bool furniture = true;  // false: the walls and doorways only (no partitions, beams, desks)
 };
 
 /// Each builder validates its parameters (InputError naming the key, its

@@ -15,9 +15,9 @@ enum class AtomKind { kEuclideanL2, kEuclideanL1, kSO2, kSO3 };
 
 struct Atom {
   AtomKind kind = AtomKind::kEuclideanL2;
-  int dim = 1;         // manifold dimension: d for R^d, 1 for SO(2), 3 for SO(3)
+  int dim = 1;          // manifold dimension: d for R^d, 1 for SO(2), 3 for SO(3)
   double weight = 1.0;  // w_i of rho = sum_i w_i rho_i
-  int offset = 0;      // index of the atom's first double in the state
+  int offset = 0;       // index of the atom's first double in the state
   // Bounds of a Euclidean atom (empty for SO(2), SO(3)).
   std::vector<double> lower, upper;
 

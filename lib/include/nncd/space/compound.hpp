@@ -24,7 +24,9 @@ class CompoundSpace {
 
   /// The same space as any typed Space, atom for atom.
   template <Space S>
-  static CompoundSpace of(const S& space) { return CompoundSpace(space.atoms()); }
+  static CompoundSpace of(const S& space) {
+    return CompoundSpace(space.atoms());
+  }
 
   const std::vector<Atom>& atom_list() const { return atoms_; }
 
@@ -35,8 +37,8 @@ class CompoundSpace {
     double sum = 0.0;
     for (std::size_t i = 0; i < parts_.size(); ++i) {
       const int off = atoms_[i].offset;
-      sum += atoms_[i].weight *
-             std::visit([&](const auto& part) { return part.distance(a + off, b + off); }, parts_[i]);
+      sum +=
+          atoms_[i].weight * std::visit([&](const auto& part) { return part.distance(a + off, b + off); }, parts_[i]);
     }
     return sum;
   }
@@ -55,9 +57,9 @@ class CompoundSpace {
     double sum = 0.0;
     for (std::size_t i = 0; i < parts_.size(); ++i) {
       const int o = atoms_[i].offset;
-      sum += atoms_[i].weight * std::visit([&](const auto& part) {
-        return part.box_box_lower_bound(lo1 + o, hi1 + o, lo2 + o, hi2 + o);
-      }, parts_[i]);
+      sum += atoms_[i].weight *
+             std::visit([&](const auto& part) { return part.box_box_lower_bound(lo1 + o, hi1 + o, lo2 + o, hi2 + o); },
+                        parts_[i]);
     }
     return sum;
   }

@@ -21,10 +21,11 @@ namespace nncd {
 /// Every type with_space() can call its callable with. Code compiled once
 /// for all of them writes NNCD_FOR_EACH_DISPATCHED_SPACE(X) with a macro X
 /// that explicitly instantiates for one type.
-#define NNCD_FOR_EACH_DISPATCHED_SPACE(X)                                                                   \
-  X(::nncd::RealVector) X(::nncd::RealVectorL1) X(::nncd::SO2) X(::nncd::SO3) X(::nncd::Torus) X(::nncd::SE2) \
-  X(::nncd::SE3) X(::nncd::Power<::nncd::SE2>) X(::nncd::Power<::nncd::SE3>)                                 \
-  X(::nncd::Power<::nncd::Euclidean<2>>) X(::nncd::Power<::nncd::Euclidean<3>>) X(::nncd::CompoundSpace)
+#define NNCD_FOR_EACH_DISPATCHED_SPACE(X)                                                                \
+  X(::nncd::RealVector)                                                                                  \
+  X(::nncd::RealVectorL1) X(::nncd::SO2) X(::nncd::SO3) X(::nncd::Torus) X(::nncd::SE2) X(::nncd::SE3)   \
+      X(::nncd::Power<::nncd::SE2>) X(::nncd::Power<::nncd::SE3>) X(::nncd::Power<::nncd::Euclidean<2>>) \
+          X(::nncd::Power<::nncd::Euclidean<3>>) X(::nncd::CompoundSpace)
 
 template <class F>
 decltype(auto) with_space(const SpaceSpec& spec, F&& f) {

@@ -18,9 +18,7 @@ class Euclidean {
  public:
   static constexpr int kStaticSize = D;
 
-  Euclidean()
-    requires(D != kDynamic)
-      : Euclidean(D) {}
+  Euclidean() requires(D != kDynamic) : Euclidean(D) {}
   explicit Euclidean(int d) : dim_(d), lower_(d, 0.0), upper_(d, 1.0) {
     if (d < 1 || (D != kDynamic && d != D)) throw std::invalid_argument("Euclidean: bad dimension");
   }
@@ -127,8 +125,7 @@ class Euclidean {
   }
 
   std::vector<Atom> atoms() const {
-    Atom atom{N == Norm::kL2 ? AtomKind::kEuclideanL2 : AtomKind::kEuclideanL1, size(), 1.0, 0,
-              lower_, upper_};
+    Atom atom{N == Norm::kL2 ? AtomKind::kEuclideanL2 : AtomKind::kEuclideanL1, size(), 1.0, 0, lower_, upper_};
     return {atom};
   }
 

@@ -48,8 +48,7 @@ class Power {
   }
 
   void interpolate(const double* a, const double* b, double t, double* out) const {
-    for (int i = 0; i < copies_; ++i)
-      copy_.interpolate(a + i * stride_, b + i * stride_, t, out + i * stride_);
+    for (int i = 0; i < copies_; ++i) copy_.interpolate(a + i * stride_, b + i * stride_, t, out + i * stride_);
   }
 
   void sample(Rng& rng, double* out) const {

@@ -18,8 +18,7 @@ template <Space... Parts>
 class Product {
  public:
   static constexpr std::size_t kParts = sizeof...(Parts);
-  static constexpr int kStaticSize =
-      ((Parts::kStaticSize != kDynamic) && ...) ? (Parts::kStaticSize + ...) : kDynamic;
+  static constexpr int kStaticSize = ((Parts::kStaticSize != kDynamic) && ...) ? (Parts::kStaticSize + ...) : kDynamic;
 
   explicit Product(std::array<double, kParts> weights, Parts... parts)
       : parts_(std::move(parts)...), weights_(weights) {
@@ -34,9 +33,13 @@ class Product {
   }
 
   template <std::size_t I>
-  const auto& part() const { return std::get<I>(parts_); }
+  const auto& part() const {
+    return std::get<I>(parts_);
+  }
   template <std::size_t I>
-  auto& part() { return std::get<I>(parts_); }
+  auto& part() {
+    return std::get<I>(parts_);
+  }
   const std::array<double, kParts>& weights() const { return weights_; }
 
   int dimension() const {
@@ -128,9 +131,8 @@ class Product {
 
   template <class F>
   void for_each(F&& f) const {
-    [&]<std::size_t... I>(std::index_sequence<I...>) {
-      (f(I, std::get<I>(parts_)), ...);
-    }(std::index_sequence_for<Parts...>{});
+    [&]<std::size_t... I>(std::index_sequence<I...>) { (f(I, std::get<I>(parts_)), ...); }
+    (std::index_sequence_for<Parts...>{});
   }
 
   std::tuple<Parts...> parts_;

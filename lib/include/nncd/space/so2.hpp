@@ -40,14 +40,14 @@ class SO2 {
   /// Along the shorter way round; exactly antipodal angles turn positively.
   void interpolate(const double* a, const double* b, double t, double* out) const {
     double diff = b[0] - a[0];
-    if (diff > std::numbers::pi) diff -= 2.0 * std::numbers::pi;
-    else if (diff <= -std::numbers::pi) diff += 2.0 * std::numbers::pi;
+    if (diff > std::numbers::pi)
+      diff -= 2.0 * std::numbers::pi;
+    else if (diff <= -std::numbers::pi)
+      diff += 2.0 * std::numbers::pi;
     out[0] = wrap_angle(a[0] + t * diff);
   }
 
-  void sample(Rng& rng, double* out) const {
-    out[0] = rng.uniform(-std::numbers::pi, std::numbers::pi);
-  }
+  void sample(Rng& rng, double* out) const { out[0] = rng.uniform(-std::numbers::pi, std::numbers::pi); }
 
   /// Lower bound of the distance from q to any angle in [lo, hi] (an arc
   /// that does not cross the seam, since angles live in [-pi, pi)).

@@ -19,13 +19,9 @@ class SO3 {
   int dimension() const { return 3; }
   int state_size() const { return 4; }
 
-  static double dot(const double* a, const double* b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  }
+  static double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]; }
 
-  double distance(const double* a, const double* b) const {
-    return std::acos(std::min(1.0, std::abs(dot(a, b))));
-  }
+  double distance(const double* a, const double* b) const { return std::acos(std::min(1.0, std::abs(dot(a, b)))); }
 
   double distance_within(const double* a, const double* b, double) const { return distance(a, b); }
 

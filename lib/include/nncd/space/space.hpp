@@ -17,10 +17,10 @@ concept Space = requires(const S& s, const double* a, double* out, Rng& rng, dou
   { s.state_size() } -> std::convertible_to<int>;  // doubles per state
   { s.distance(a, a) } -> std::convertible_to<double>;
   { s.distance_within(a, a, t) } -> std::convertible_to<double>;  // see share_of()
-  s.interpolate(a, a, t, out);  // geodesic: distance(a, out) = t distance(a, b)
-  s.sample(rng, out);           // uniform over the space (its box for R^d)
-  { s.extent() } -> std::convertible_to<double>;   // largest distance
-  { s.measure() } -> std::convertible_to<double>;  // Lebesgue measure
+  s.interpolate(a, a, t, out);                                    // geodesic: distance(a, out) = t distance(a, b)
+  s.sample(rng, out);                                             // uniform over the space (its box for R^d)
+  { s.extent() } -> std::convertible_to<double>;                  // largest distance
+  { s.measure() } -> std::convertible_to<double>;                 // Lebesgue measure
   { s.atoms() } -> std::convertible_to<std::vector<Atom>>;
 };
 

@@ -37,6 +37,8 @@ std::vector<double> ball_volumes(const std::vector<Atom>& atoms, const std::vect
 inline double unit_ball_volume(const std::vector<Atom>& atoms) { return ball_volume(atoms, 1.0); }
 
 template <Space S>
-double ball_volume(const S& space, double r) { return ball_volume(space.atoms(), r); }
+double ball_volume(const S& space, double r) {
+  return ball_volume(space.atoms(), r);
+}
 
 }  // namespace nncd

@@ -44,9 +44,7 @@ inline double sphere_l1(int d, double r) {
 /// r / sqrt(d).
 inline double canonical_s_l1(int d, double r) { return d * ball_l1(d, r) / sphere_l1(d, r); }
 inline double canonical_ball_l1(int d, double s) { return ball_l1(d, s * std::sqrt(static_cast<double>(d))); }
-inline double canonical_sphere_l1(int d, double s) {
-  return sphere_l1(d, s * std::sqrt(static_cast<double>(d)));
-}
+inline double canonical_sphere_l1(int d, double s) { return sphere_l1(d, s * std::sqrt(static_cast<double>(d))); }
 
 /// Unit spheres with the geodesic metric (S^1 = SO(2); S^3 with acos|q1.q2|
 /// is SO(3)), valid up to the extent (pi, pi, pi/2).

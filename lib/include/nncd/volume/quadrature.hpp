@@ -6,7 +6,7 @@
 namespace nncd {
 
 struct GaussLegendreRule {
-  std::vector<double> nodes;    // on [-1, 1]
+  std::vector<double> nodes;  // on [-1, 1]
   std::vector<double> weights;
 };
 

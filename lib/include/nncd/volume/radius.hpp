@@ -32,7 +32,7 @@ long long k_n(int d, double n);
 struct ConnectionRadius {
   int dimension = 0;
   double unit_ball_volume = 0.0;
-  double measure = 0.0;       // mu(X_free) used in Eq. 1
+  double measure = 0.0;  // mu(X_free) used in Eq. 1
   double r_n = 0.0;
   // Sec. 5.3, when some factor saturates:
   bool heuristic_applies = false;
@@ -48,8 +48,7 @@ struct ConnectionRadius {
 
 /// Everything Eq. 1 and Sec. 5.3 say for `atoms`, n samples and eta.
 /// free_measure < 0 means "the whole space" (mu of every atom multiplied).
-ConnectionRadius connection_radius(const std::vector<Atom>& atoms, double n, double eta,
-                                   double free_measure = -1.0);
+ConnectionRadius connection_radius(const std::vector<Atom>& atoms, double n, double eta, double free_measure = -1.0);
 
 /// mu(X_free) estimated as mu(X) times the fraction of `samples` uniform
 /// states that `valid` accepts.
