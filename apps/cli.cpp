@@ -26,6 +26,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   add_scene_command(app, out, exit_code);
   add_plan_command(app, out, exit_code);
   add_merge_command(app, out, exit_code);
+  add_list_command(app, out, exit_code);
 
   if (!args.empty() && !args.front().empty() && args.front()[0] != '-') {
     std::string known;

@@ -2,14 +2,15 @@
 // The `nncd` command-line tool, callable in-process (tests do).
 //
 //   nncd radius --space SPEC --n N [--eta E] [--free-measure M] [--r R]
-//   nncd nn --space SPEC [--backend B] --data FILE [--queries FILE]
+//   nncd nn --space SPEC [--backend B] [--nn-option K=V]... --data FILE [--queries FILE]
 //           (--nearest | --k K | --r R | --all-pairs R) [--format csv|json]
 //   nncd collide (--problem FILE.cfg | --scenario SPEC) --poses FILE
-//           [--checker fcl|box|ccd_gjk|ccd_mpr] [--bv BV] [--margin M]
+//           [--checker NAME] [--bv BV] [--margin M]
 //   nncd scene (--problem FILE.cfg | --scenario SPEC) [--out FILE.obj] | --list
-//   nncd plan --planner sprm_star|lazy_sprm_star (--problem F | --scenario S) [--n N]
-//           [--connect rnn|knn|rnn-heuristic] [--eta E] [--res R | --step S] [--nn B] [--seed K] [--inflate]
+//   nncd plan --planner NAME (--problem F | --scenario S) [--n N] [--connect NAME] [--eta E]
+//           [--res R | --step S] [--nn B] [--nn-option K=V]... [--checker NAME] [--seed K] [--inflate]
 //   nncd merge --out FILE [--ompl-log DIR] [--allow-partial] SHARD...
+//   nncd list [--json]      every registered component (the names above)
 //
 // Exit codes: 0 success, 2 bad arguments or input (one line on `err` that
 // names the argument and what was expected), 1 an internal failure.
@@ -35,5 +36,6 @@ void add_collide_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_scene_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code);
 void add_merge_command(CLI::App& parent, std::ostream& out, int& exit_code);
+void add_list_command(CLI::App& parent, std::ostream& out, int& exit_code);
 
 }  // namespace nncd::cli

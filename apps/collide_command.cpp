@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/io/state_csv.hpp"
 #include "nncd/space/spec.hpp"
@@ -14,7 +15,7 @@ namespace {
 
 struct CollideArgs {
   ProblemArgs problem;
-  std::string poses, checker = "fcl", bv = "OBBRSS";
+  std::string poses, checker, bv = "OBBRSS";
   double margin = 0.0;
 };
 
@@ -23,7 +24,7 @@ int run_collide(const CollideArgs& args, std::ostream& out) {
   CheckerOptions options;
   options.margin = args.margin;
   options.bv = parse_bv_kind(args.bv);
-  const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker), options);
+  const std::unique_ptr<Checker> checker = problem.make_checker(args.checker, options);
   const StateStore poses = read_states_csv_file(args.poses, parse_space_spec(problem.space).atoms());
   std::string lines;
   lines.reserve(2 * poses.size());
@@ -41,7 +42,8 @@ void add_collide_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--poses", args->poses,
                   "CSV of states in the problem's layout (SE3: x,y,z,qx,qy,qz,qw per robot; SE2: x,y,theta)")
       ->required();
-  cmd->add_option("--checker", args->checker, "fcl (default), box, ccd_gjk or ccd_mpr");
+  cmd->add_option("--checker", args->checker,
+                  "collision checker (default: fcl, or hypercube on the hypercube):\n" + checkers().help());
   cmd->add_option("--bv", args->bv, "FCL bounding volume: OBBRSS (default), OBB, RSS, kIOS, AABB");
   cmd->add_option("--margin", args->margin, "inflate the robots by this distance")->check(CLI::NonNegativeNumber);
   cmd->callback([args, &out, &exit_code] { exit_code = run_collide(*args, out); });

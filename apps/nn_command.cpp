@@ -18,6 +18,7 @@ namespace {
 
 struct NnArgs {
   std::string space, backend = "kd_tree", data, queries, format = "csv";
+  std::vector<std::string> nn_options;
   bool nearest = false;
   long long k = -1;
   double r = -1.0, all_pairs = -1.0;
@@ -73,13 +74,16 @@ int run_nn(const NnArgs& args, std::ostream& out) {
   const bool self = args.queries.empty();
   const StateStore queries = self ? StateStore(1) : read_states_csv_file(args.queries, atoms);
 
-  NnBackendOptions options;
-  options.random_grid.radius = args.r >= 0.0 ? args.r : args.all_pairs;
+  const NnBackendEntry& backend = nn_backends().at(args.backend);
+  const char* query = args.nearest ? "nearest" : args.k >= 0 ? "knn" : args.r >= 0.0 ? "within" : "all_pairs";
+  if (!backend.info.has(query))
+    throw InputError("--backend " + args.backend + " does not answer " + query + " queries");
+  const double radius = args.r >= 0.0 ? args.r : args.all_pairs;
+  if (backend.info.option("radius") != nullptr && !(radius > 0.0))
+    throw InputError("--backend " + args.backend + " is built for one radius: it needs --r or --all-pairs > 0");
+  const ComponentOptions options =
+      with_radius(args.backend, ComponentOptions::parse(args.nn_options, "--nn-option"), radius);
   return with_space(spec, [&](const auto& space) {
-    if (args.backend == "random_grid" && (args.nearest || args.k >= 0))
-      throw InputError("--backend random_grid answers --r and --all-pairs only");
-    if (args.backend == "random_grid" && !(options.random_grid.radius > 0.0))
-      throw InputError("--backend random_grid needs a radius > 0");
     std::unique_ptr<NearestNeighbors> index = make_index(args.backend, space, data, options);
     std::vector<Id> ids(data.size());
     std::iota(ids.begin(), ids.end(), Id{0});
@@ -120,7 +124,9 @@ void add_nn_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   auto args = std::make_shared<NnArgs>();
   CLI::App* cmd = parent.add_subcommand("nn", "Nearest neighbours of states in a CSV file, on any NN backend");
   cmd->add_option("--space", args->space, "C-space spec, e.g. SE3, SE2^8, R2:1xSO2:0.5xR3")->required();
-  cmd->add_option("--backend", args->backend, "linear, kd_tree (default), gnat, cgal_kd or random_grid");
+  cmd->add_option("--backend", args->backend, "NN backend (default kd_tree):\n" + nn_backends().help());
+  cmd->add_option("--nn-option", args->nn_options,
+                  "a backend option as key=value (repeatable; the keys are in --backend's list, and `nncd list`)");
   cmd->add_option("--data", args->data, "CSV of states, one per line ('#' comments)")->required();
   cmd->add_option("--queries", args->queries, "CSV of query states (default: every data state, excluding itself)");
   cmd->add_flag("--nearest", args->nearest, "the nearest neighbour");

@@ -9,15 +9,11 @@
 #include <optional>
 
 #include "cli.hpp"
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/nn/factory.hpp"
-#include "nncd/planner/fmt_star.hpp"
-#include "nncd/planner/lazy_sprm_star.hpp"
-#include "nncd/planner/lbt_rrt.hpp"
-#include "nncd/planner/mplb.hpp"
-#include "nncd/planner/rrt_star.hpp"
-#include "nncd/planner/sprm_star.hpp"
+#include "nncd/planner/registry.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
 #include "nncd/profile/timed_motion.hpp"
@@ -29,12 +25,6 @@
 
 namespace nncd::cli {
 namespace {
-
-const std::vector<std::string> kPlanners = {"sprm_star", "lazy_sprm_star", "rrt_star", "lbt_rrt", "fmt_star", "mplb"};
-
-// RRT* and LBT-RRT grow a tree one iteration at a time; the others are
-// batch planners over a number of samples.
-bool incremental(const std::string& planner) { return planner == "rrt_star" || planner == "lbt_rrt"; }
 
 // Progress on stderr for long runs. The planner's CD and LP calls pass
 // through these wrappers, outside the timed regions; every 1024 calls one
@@ -86,23 +76,10 @@ struct LpWithProgress {
   }
 };
 
-// Runs the named planner (one of kPlanners) with the shared signature.
-template <Space S, class Cd, class Lp, class GraphTimer>
-PlannerResult run_named(const std::string& planner, const S& space, const Problem& problem, NearestNeighbors& nn,
-                        StateStore& store, Cd& cd, Lp& lp, const PlannerOptions& options, GraphTimer&& time_graph) {
-  const auto& start = problem.start;
-  const auto& goal = problem.goal;
-  if (planner == "sprm_star") return sprm_star(space, start, goal, nn, store, cd, lp, options, time_graph);
-  if (planner == "lazy_sprm_star") return lazy_sprm_star(space, start, goal, nn, store, cd, lp, options, time_graph);
-  if (planner == "rrt_star") return rrt_star(space, start, goal, nn, store, cd, lp, options, time_graph);
-  if (planner == "lbt_rrt") return lbt_rrt(space, start, goal, nn, store, cd, lp, options, time_graph);
-  if (planner == "fmt_star") return fmt_star(space, start, goal, nn, store, cd, lp, options, time_graph);
-  return mplb(space, start, goal, nn, store, cd, lp, options, time_graph);
-}
-
 struct PlanArgs {
   ProblemArgs problem;
-  std::string planner, connect = "rnn", nn = "kd_tree", checker = "fcl", new_state_check;
+  std::string planner, connect = "rnn", nn = "kd_tree", checker, new_state_check;
+  std::vector<std::string> nn_options;
   long long n = 1000;
   std::optional<long long> iterations;
   bool n_given = false, inflate = false;
@@ -147,15 +124,17 @@ nlohmann::ordered_json profile_json(const Profile& p, const PlannerResult& resul
 }
 
 int run_plan(const PlanArgs& args, std::ostream& out) {
-  if (std::find(kPlanners.begin(), kPlanners.end(), args.planner) == kPlanners.end()) {
-    std::string known;
-    for (const std::string& p : kPlanners) known += (known.empty() ? "" : ", ") + p;
-    throw InputError("--planner: '" + args.planner + "' is not available; expected one of: " + known);
-  }
+  const PlannerEntry* planner = planners().find(args.planner);
+  if (planner == nullptr)
+    throw InputError("--planner: '" + args.planner +
+                     "' is not available; expected one of: " + planners().joined_names());
   if (args.res && args.step) throw InputError("give at most one of --res, --step");
-  const bool tree = incremental(args.planner);
+  const bool tree = planner->info.has("tree");
+  std::string tree_planners;
+  for (const PlannerEntry& e : planners().entries())
+    if (e.info.has("tree")) tree_planners += (tree_planners.empty() ? "" : " and ") + e.info.name;
   if (args.iterations && !tree)
-    throw InputError("--iterations applies to rrt_star and lbt_rrt; " + args.planner + " takes --n samples");
+    throw InputError("--iterations applies to " + tree_planners + "; " + args.planner + " takes --n samples");
   if (args.iterations && args.n_given)
     throw InputError("give at most one of --n, --iterations (for " + args.planner + " they are the same)");
   const long long n = args.iterations ? *args.iterations : args.n;
@@ -170,7 +149,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   options.eta = args.eta;
   options.range = args.range;
   if (!args.new_state_check.empty()) {
-    if (!tree) throw InputError("--new-state-check applies to rrt_star and lbt_rrt, not " + args.planner);
+    if (!tree) throw InputError("--new-state-check applies to " + tree_planners + ", not " + args.planner);
     options.new_state_check = parse_new_state_check(args.new_state_check);
   }
   options.seed = args.seed;
@@ -181,17 +160,25 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
                      format_number(options.spacing.value));
   CheckerOptions checker_options;
   if (args.inflate) checker_options.margin = problem_inflation_margin(problem, options.spacing);
-  const std::unique_ptr<Checker> checker = problem.make_checker(parse_checker_kind(args.checker), checker_options);
+  const std::string checker_name = args.checker.empty() ? problem.default_checker() : args.checker;
+  const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
+  // The queries the planner will ask, checked before any work.
+  const NnBackendEntry& backend = nn_backends().at(args.nn);
+  for (const char* query : {tree ? "nearest" : "", options.connection == Connection::kKNearest ? "knn" : "within"})
+    if (*query != '\0' && !backend.info.has(query))
+      throw InputError("--nn " + args.nn + " does not answer " + query + " queries, which " + args.planner +
+                       (std::string_view(query) == "nearest" ? "" : " with --connect " + args.connect) + " asks");
+  const ComponentOptions given_nn_options = ComponentOptions::parse(args.nn_options, "--nn-option");
 
   return with_problem_space(problem, [&](const auto& space) {
     // random_grid is built for one radius, up front: the query radius at
     // n = samples + 2 (the most vertices a run can have; the planner's own
     // radius, at its n, is no smaller). K-NN gives it r_n there.
-    NnBackendOptions nn_options;
     PlannerOptions grid_rule = options;
     if (grid_rule.connection == Connection::kKNearest) grid_rule.connection = Connection::kRadius;
     const std::size_t n_max = options.samples + 2;
-    nn_options.random_grid.radius = ConnectionSchedule(space, grid_rule, n_max).at(n_max).query_radius;
+    const ComponentOptions nn_options =
+        with_radius(args.nn, given_nn_options, ConnectionSchedule(space, grid_rule, n_max).at(n_max).query_radius);
     StateStore store(space.state_size());
     const std::unique_ptr<NearestNeighbors> raw = make_index(args.nn, space, store, nn_options);
     Profiler profiler(true);
@@ -207,8 +194,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     CdWithProgress<TimedChecker> cd_progress{cd, progress};
     LpWithProgress<decltype(lp)> lp_progress{lp, progress};
     profiler.start();
-    const PlannerResult result =
-        run_named(args.planner, space, problem, nn, store, cd_progress, lp_progress, options, time_graph);
+    const PlannerResult result = with_planner(args.planner, [&](auto descriptor) {
+      return descriptor.run(space, problem.start, problem.goal, nn, store, cd_progress, lp_progress, options,
+                            time_graph);
+    });
     profiler.stop();
 
     nlohmann::ordered_json json;
@@ -223,6 +212,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["connect"] = connection_name(options.connection);
     if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
     json["nn_backend"] = args.nn;
+    json["checker"] = checker_name;
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;
     json["margin"] = checker_options.margin;
@@ -237,15 +227,14 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
 void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = parent.add_subcommand("plan", "Run a planner with every primitive timed; one JSON object");
-  cmd->add_option("--planner", args->planner, "sprm_star, lazy_sprm_star, rrt_star, lbt_rrt, fmt_star or mplb")
-      ->required();
+  cmd->add_option("--planner", args->planner, "the planner:\n" + planners().help())->required();
   args->problem.add_to(*cmd);
   cmd->add_option_function<long long>(
       "--n", [args](long long n) { args->n = n, args->n_given = true; },
-      "samples (batch planners) or iterations (rrt_star, lbt_rrt); default 1000");
+      "samples (batch planners) or iterations (tree planners); default 1000");
   cmd->add_option_function<long long>(
       "--iterations", [args](long long v) { args->iterations = v; },
-      "iterations of rrt_star / lbt_rrt (the same as --n for them)");
+      "iterations of a tree planner (the same as --n for it)");
   cmd->add_option("--connect", args->connect, "rnn (default), knn or rnn-heuristic");
   cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option_function<double>(
@@ -253,13 +242,15 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option_function<double>(
       "--step", [args](double v) { args->step = v; }, "LP step, an absolute C-space distance");
   cmd->add_option("--range", args->range,
-                  "rrt_star / lbt_rrt: the longest extension, a C-space distance (default: 0.2 x extent, as OMPL)")
+                  "tree planners: the longest extension, a C-space distance (default: 0.2 x extent, as OMPL)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--new-state-check", args->new_state_check,
-                  "rrt_star / lbt_rrt: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
+                  "tree planners: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
                   "or separate (a CD call on it before LP-A)");
-  cmd->add_option("--nn", args->nn, "NN backend: kd_tree (default), gnat, cgal_kd, linear, random_grid");
-  cmd->add_option("--checker", args->checker, "fcl (default), box, ccd_gjk or ccd_mpr");
+  cmd->add_option("--nn", args->nn, "NN backend (default kd_tree):\n" + nn_backends().help());
+  cmd->add_option("--nn-option", args->nn_options, "an NN backend option as key=value (repeatable; see --nn)");
+  cmd->add_option("--checker", args->checker,
+                  "collision checker (default: fcl, or hypercube on the hypercube):\n" + checkers().help());
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
   cmd->add_flag("--inflate", args->inflate,
                 "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");

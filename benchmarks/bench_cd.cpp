@@ -32,6 +32,7 @@
 #include <memory>
 
 #include "bench_problems.hpp"
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/local/discrete_motion.hpp"
@@ -123,26 +124,17 @@ std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::s
   if (name == "fcl_nofield") {  // the traversal alone: what the clearance test adds or costs
     CheckerOptions options;
     options.clearance_field = false;
-    return problem.make_checker(CheckerKind::kFcl, options);
+    return problem.make_checker("fcl", options);
   }
-  return problem.make_checker(parse_checker_kind(name));
+  return problem.make_checker(name);
 }
 
-// The checkers that apply to a problem.
-std::vector<std::string> checkers_for(const Problem& problem) {
-  if (problem.hypercube) return {"hypercube"};
-  std::vector<std::string> out = {"fcl", "omplapp_fcl"};
-  const Scene& s = *problem.scene;
-  bool boxes = s.obstacles.boxes_exact, convex = s.obstacles.convex_exact;
-  for (const Geometry& r : s.robots) {
-    boxes = boxes && r.boxes_exact;
-    convex = convex && r.convex_exact;
-  }
-  if (boxes) out.push_back("box");
-  if (convex) {
-    out.push_back("ccd_gjk");
-    out.push_back("ccd_mpr");
-  }
+// The checkers that apply to a problem (the registry's, with FCL as OMPL.app
+// calls it after nncd's fcl).
+std::vector<std::string> bench_checkers_for(const Problem& problem) {
+  if (problem.hypercube) return {problem.default_checker()};
+  std::vector<std::string> out = checkers_for(*problem.scene);
+  out.insert(out.begin() + 1, "omplapp_fcl");
   return out;
 }
 
@@ -249,7 +241,7 @@ const bool registered = [] {
     }
     const std::string canonical = spec.rfind("cfg:", 0) == 0 ? spec : problem.name;
     const std::string m = std::to_string(problem.triangle_count());
-    for (const std::string& checker : checkers_for(problem))
+    for (const std::string& checker : bench_checkers_for(problem))
       add("CD/" + canonical + "/" + checker + "/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, checker); });
     if (!problem.hypercube) {
       add("CD/" + canonical + "/fcl_nofield/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, "fcl_nofield"); });
@@ -262,7 +254,7 @@ const bool registered = [] {
                     [=](benchmark::State& s) { run_setup(s, canonical, checker); })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(3);
-    for (const std::string& checker : checkers_for(problem)) {
+    for (const std::string& checker : bench_checkers_for(problem)) {
       if (checker != "fcl" && checker != "omplapp_fcl" && checker != "hypercube") continue;
       for (int r : {2, 5, 10, 20, 50})
         add("LP/" + canonical + "/" + checker + "/res_milli:" + std::to_string(r),

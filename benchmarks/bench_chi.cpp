@@ -88,12 +88,7 @@
 
 #include "bench_problems.hpp"
 #include "nncd/nn/factory.hpp"
-#include "nncd/planner/fmt_star.hpp"
-#include "nncd/planner/lazy_sprm_star.hpp"
-#include "nncd/planner/lbt_rrt.hpp"
-#include "nncd/planner/mplb.hpp"
-#include "nncd/planner/rrt_star.hpp"
-#include "nncd/planner/sprm_star.hpp"
+#include "nncd/planner/registry.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
 #include "nncd/profile/timed_motion.hpp"
@@ -109,21 +104,9 @@ constexpr std::size_t kProbeStates = 256;
 constexpr double kResolution = 0.01;
 const std::vector<std::size_t> kSizes = {1000, 10000};
 
-// nncd's planners, one entry each: a name and a caller of the planner's
-// common signature (planner(space, start, goal, nn, store, cd, lp, options,
-// time_graph)). A new planner is one line here.
-template <class F>
-struct NncdPlanner {
-  const char* name;
-  F run;
-};
-const auto kNncdPlanners =
-    std::make_tuple(NncdPlanner{"sprm_star", [](auto&&... args) { return sprm_star(args...); }},
-                    NncdPlanner{"lazy_sprm_star", [](auto&&... args) { return lazy_sprm_star(args...); }},
-                    NncdPlanner{"rrt_star", [](auto&&... args) { return rrt_star(args...); }},
-                    NncdPlanner{"lbt_rrt", [](auto&&... args) { return lbt_rrt(args...); }},
-                    NncdPlanner{"fmt_star", [](auto&&... args) { return fmt_star(args...); }},
-                    NncdPlanner{"mplb", [](auto&&... args) { return mplb(args...); }});
+// nncd's planners: every entry of the planner registry (planner/registry.hpp),
+// each a descriptor with a name and run(...), the common signature.
+const auto kNncdPlanners = planner_descriptors();
 
 // Scenarios of the nncd planners, and those the OMPL peers run on too.
 const std::vector<std::string> kScenarios = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25", "cubicles:robots=1",
@@ -309,7 +292,7 @@ const bool registered = [] {
         add_chi(std::string("ompl_").append(peer.name), spec, n,
                 [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
     for (const std::string& spec : kMeshScenarios) {
-      const auto& rrt = std::get<2>(kNncdPlanners);
+      const RrtStarPlanner rrt;
       add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });
       for (const peers::OmplPeer& peer : peers::ompl_peers())
         if (std::string(peer.name) == "RRTstar") {

@@ -21,8 +21,8 @@ const std::vector<std::string>& bench_backends() {
 bool backend_applies(const std::string& backend, const std::string& spec, bool needs_nearest) {
   if (backend == "nanoflann")
     return spec.size() > 1 && spec[0] == 'R' && spec.find_first_not_of("0123456789", 1) == std::string::npos;
-  if (backend == "random_grid") return !needs_nearest;  // R-NN and all pairs only
-  if (backend == "kd_tree_rnn") return false;           // registered for all pairs only, below
+  if (const NnBackendEntry* entry = nn_backends().find(backend)) return !needs_nearest || entry->info.has("nearest");
+  if (backend == "kd_tree_rnn") return false;  // registered for all pairs only, below
   return true;
 }
 
@@ -32,9 +32,8 @@ std::unique_ptr<NearestNeighbors> make_bench_index(const std::string& backend, c
     if (backend == "ompl_gnat") return std::make_unique<peers::OmplGnatIndex<S>>(space, data.data, data.spec);
     if (backend == "nanoflann") return std::make_unique<peers::NanoflannIndex>(space.state_size(), data.data);
     if (backend == "kd_tree_rnn") return std::make_unique<RnnAllPairs>(make_index("kd_tree", space, data.data));
-    NnBackendOptions options;
-    options.random_grid.radius = data.r_n;  // the grid is built for the radius it answers
-    return make_index(backend, space, data.data, options);
+    // A backend built for one radius (random_grid) is built for the one it answers.
+    return make_index(backend, space, data.data, with_radius(backend, {}, data.r_n));
   });
 }
 

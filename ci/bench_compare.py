@@ -140,7 +140,7 @@ def compare(baseline_path, run_path):
         for name, counter, b, r, rel in moved:
             print(f"  {name}: {counter} {fmt(b)} -> {fmt(r)} ({rel:+.2%})")
     if new_benchmarks:
-        print(f"New benchmarks, not in the baseline (not checked; `ci/bench-compare --update` adds them):")
+        print("New benchmarks, not in the baseline (not checked; `ci/bench-compare --update` adds them):")
         for name in new_benchmarks:
             print(f"  {name}")
     if new_counters:

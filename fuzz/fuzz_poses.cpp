@@ -35,7 +35,7 @@ std::vector<Case>& cases() {
       c.fcl = c.problem.make_checker();
       if (c.problem.scene) {
         c.peer = std::make_unique<nncd::peers::OmplAppFclChecker>(*c.problem.scene);
-        c.solid = c.problem.make_checker(nncd::CheckerKind::kCcdGjk);
+        c.solid = c.problem.make_checker("ccd_gjk");
       }
       out.push_back(std::move(c));
     }

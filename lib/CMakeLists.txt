@@ -1,19 +1,19 @@
 # One target per area (DESIGN.md). Headers live in include/nncd/<area>/.
 set(NNCD_INCLUDE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
-# nncd::core: the random generator and the input-error type.
-add_library(nncd_core INTERFACE)
-target_include_directories(nncd_core INTERFACE ${NNCD_INCLUDE})
+# nncd::core: the random generator, the input-error type, the component registry.
+add_library(nncd_core STATIC src/core/registry.cpp)
+target_include_directories(nncd_core PUBLIC ${NNCD_INCLUDE})
 nncd_target_defaults(nncd_core)
 
 # nncd::space: C-spaces, the compound space and the spec parser.
-add_library(nncd_space STATIC src/atom.cpp src/compound.cpp src/spec.cpp)
+add_library(nncd_space STATIC src/space/atom.cpp src/space/compound.cpp src/space/spec.cpp)
 target_include_directories(nncd_space PUBLIC ${NNCD_INCLUDE})
 target_link_libraries(nncd_space PUBLIC nncd_core)
 nncd_target_defaults(nncd_space)
 
 # nncd::volume: unit-ball volumes, connection radii.
-add_library(nncd_volume STATIC src/ball_volume.cpp src/quadrature.cpp src/radius.cpp)
+add_library(nncd_volume STATIC src/volume/ball_volume.cpp src/volume/quadrature.cpp src/volume/radius.cpp)
 target_link_libraries(nncd_volume PUBLIC nncd_space)
 nncd_target_defaults(nncd_volume)
 
@@ -28,8 +28,11 @@ add_library(nncd_nn_cgal INTERFACE)
 target_link_libraries(nncd_nn_cgal INTERFACE nncd_nn CGAL::CGAL)
 nncd_target_defaults(nncd_nn_cgal)
 
-# nncd::nn_factory: every backend by name, compiled once for every dispatched space.
-add_library(nncd_nn_factory STATIC src/nn_factory.cpp)
+# nncd::nn_factory: the backend registry, each backend's entry in a file of its
+# own (src/nn/backends/), compiled once for every dispatched space. A new
+# backend's file is found here without a change to this list.
+file(GLOB NNCD_NN_BACKEND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/nn/backends/*.cpp)
+add_library(nncd_nn_factory STATIC src/nn/factory.cpp ${NNCD_NN_BACKEND_SOURCES})
 target_link_libraries(nncd_nn_factory PUBLIC nncd_nn_cgal)
 nncd_target_defaults(nncd_nn_factory)
 
@@ -37,28 +40,29 @@ nncd_target_defaults(nncd_nn_factory)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
 add_library(nncd_collision STATIC
-  src/mesh.cpp src/geometry.cpp src/scene.cpp
-  src/clearance_field.cpp src/sphere_tree.cpp src/obb_collider.cpp src/fcl_checker.cpp
-  src/ccd_checker.cpp src/box_checker.cpp src/hypercube_checker.cpp src/checker.cpp)
+  src/collision/mesh.cpp src/collision/geometry.cpp src/collision/scene.cpp
+  src/collision/clearance_field.cpp src/collision/sphere_tree.cpp src/collision/obb_collider.cpp
+  src/collision/fcl_checker.cpp src/collision/ccd_checker.cpp src/collision/box_checker.cpp
+  src/collision/hypercube_checker.cpp src/collision/checker.cpp src/collision/checker_registry.cpp)
 target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl ccd)
 nncd_target_defaults(nncd_collision)
 
 # nncd::local: the discrete local planner and the inflation it needs.
-add_library(nncd_local STATIC src/inflation.cpp)
+add_library(nncd_local STATIC src/local/inflation.cpp)
 target_link_libraries(nncd_local PUBLIC nncd_collision)
 nncd_target_defaults(nncd_local)
 
 # nncd::io: reading states, meshes and problems; writing results.
 find_package(assimp REQUIRED)
-add_library(nncd_io STATIC src/state_csv.cpp src/mesh_io.cpp src/omplapp_cfg.cpp src/ompl_benchmark_log.cpp)
+add_library(nncd_io STATIC src/io/state_csv.cpp src/io/mesh_io.cpp src/io/omplapp_cfg.cpp src/io/ompl_benchmark_log.cpp)
 target_link_libraries(nncd_io PUBLIC nncd_space nncd_nn nncd_collision PRIVATE assimp::assimp)
 nncd_target_defaults(nncd_io)
 
 # nncd::scenario: the procedural scenarios and OMPL.app problems, as Problems.
 add_library(nncd_scenario STATIC
-  src/problem.cpp src/scenario_spec.cpp src/omplapp_problem.cpp
-  src/hypercube.cpp src/grid3d.cpp src/random_polygons.cpp src/cubicles.cpp)
-target_link_libraries(nncd_scenario PUBLIC nncd_collision nncd_io)
+  src/scenario/problem.cpp src/scenario/scenario_spec.cpp src/scenario/omplapp_problem.cpp
+  src/scenario/hypercube.cpp src/scenario/grid3d.cpp src/scenario/random_polygons.cpp src/scenario/cubicles.cpp)
+target_link_libraries(nncd_scenario PUBLIC nncd_collision nncd_io nncd_local)
 nncd_target_defaults(nncd_scenario)
 
 # nncd::planner: sPRM*, Lazy-sPRM*, ... (header-only templates over space, NN, CD, LP).
@@ -67,7 +71,7 @@ target_link_libraries(nncd_planner INTERFACE nncd_nn nncd_local nncd_volume nncd
 nncd_target_defaults(nncd_planner)
 
 # nncd::profile: the profiler, and the timed index, checker and local planner.
-add_library(nncd_profile STATIC src/profiler.cpp)
+add_library(nncd_profile STATIC src/profile/profiler.cpp)
 target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision)
 nncd_target_defaults(nncd_profile)
 
@@ -96,3 +100,27 @@ endforeach()
 install(TARGETS ${NNCD_LIBRARIES} EXPORT nncdTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/nncd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The layers as linked: one line "<area>: <areas it links>" per target, what
+# tests/test_layers.py holds every #include of lib/ against (docs/DESIGN.md,
+# "Areas and layers"). A target's link list is the one written-down source of
+# what its area may use.
+set(NNCD_LAYERS_TEXT "")
+foreach(lib ${NNCD_LIBRARIES})
+  get_target_property(type ${lib} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    get_target_property(deps ${lib} INTERFACE_LINK_LIBRARIES)
+  else()
+    get_target_property(deps ${lib} LINK_LIBRARIES)
+  endif()
+  set(areas "")
+  foreach(dep IN LISTS deps)
+    if(dep MATCHES "^nncd_([a-z_]+)$" AND NOT dep STREQUAL "nncd_ompl_imported")
+      list(APPEND areas ${CMAKE_MATCH_1})
+    endif()
+  endforeach()
+  string(REPLACE "nncd_" "" area ${lib})
+  list(JOIN areas " " areas)
+  string(APPEND NNCD_LAYERS_TEXT "${area}: ${areas}\n")
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/nncd_layers.txt "${NNCD_LAYERS_TEXT}")

@@ -124,8 +124,8 @@ class PyIndex {
  public:
   PyIndex(const std::string& spec, const std::string& backend, double radius)
       : space_(std::make_shared<PySpace>(spec)), store_(space_->state_size()) {
-    NnBackendOptions options;
-    options.random_grid.radius = radius;
+    // A radius of 0 is "none given": a backend built for one then says it needs it.
+    const ComponentOptions options = radius > 0.0 ? with_radius(backend, {}, radius) : ComponentOptions{};
     space_->with_typed([&](const auto& space) { index_ = make_index(backend, space, store_, options); });
   }
 
@@ -282,7 +282,7 @@ Problem load_problem(const std::string& problem) {
 /// scenario spec) under the named checker.
 py::array_t<bool> collide(const std::string& problem_name, const Array& poses, const std::string& checker_name) {
   const Problem problem = load_problem(problem_name);
-  const auto checker = problem.make_checker(parse_checker_kind(checker_name));
+  const auto checker = problem.make_checker(checker_name);
   const int w = static_cast<int>(problem.start.size());
   const std::size_t n = rows_of(poses, w, "collide: poses");
   py::array_t<bool> out(static_cast<py::ssize_t>(n));
@@ -339,6 +339,6 @@ PYBIND11_MODULE(_nncd, m) {
       .def("_cpp_seconds", &PyIndex::cpp_seconds, py::arg("op"), py::arg("queries"), py::arg("arg"));
 
   m.def("backends", &nncd::nn_backend_names, "the NN backends' names");
-  m.def("collide", &collide, py::arg("problem"), py::arg("poses"), py::arg("checker") = "fcl");
+  m.def("collide", &collide, py::arg("problem"), py::arg("poses"), py::arg("checker") = "");
   m.def("run_cli", &run_cli, py::arg("args"));
 }

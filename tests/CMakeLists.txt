@@ -17,7 +17,7 @@ target_link_libraries(test_space PRIVATE nncd::space)
 nncd_test(test_volume test_volume.cpp test_radius.cpp)
 target_link_libraries(test_volume PRIVATE nncd::volume)
 
-nncd_test(test_cli test_cli.cpp)
+nncd_test(test_cli test_cli.cpp test_registry.cpp)
 target_link_libraries(test_cli PRIVATE nncd_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
@@ -36,6 +36,11 @@ set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSI
 # (tools/make_mesh_problems.py), byte for byte.
 add_test(NAME data.mesh_problems_regenerate
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/make_mesh_problems.py --check)
+
+# The layers: every #include of lib/ within what its area's target links
+# (lib/CMakeLists.txt writes the link lists to nncd_layers.txt).
+add_test(NAME layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_layers.py
+                             --layers ${PROJECT_BINARY_DIR}/nncd_layers.txt --root ${PROJECT_SOURCE_DIR})
 
 # The oracle harness, compiled once for every dispatched space and shared by
 # the NN test binaries (each instantiating it cost more than its own tests).

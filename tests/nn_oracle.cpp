@@ -20,7 +20,7 @@ void expect_matches_oracle(const std::string& spec_text, const Backend& backend,
     for (Id i = 0; i < ids.size(); ++i) ids[i] = i;
 
     LinearIndex oracle(space, store);
-    NnBackendOptions options = backend.options;
+    ComponentOptions options = backend.options;
     if (backend.adjust) backend.adjust(options, atoms, store.size());
     std::unique_ptr<NearestNeighbors> index = make_index(backend.name, space, store, options);
     oracle.build(ids);

@@ -91,11 +91,11 @@ inline std::string describe(const std::string& spec, const OracleOptions& o) {
 /// that depend on the data before the index is made (random_grid's radius).
 struct Backend {
   std::string name;
-  NnBackendOptions options;
-  std::function<void(NnBackendOptions&, const std::vector<Atom>& atoms, std::size_t n)> adjust;
+  ComponentOptions options;
+  std::function<void(ComponentOptions&, const std::vector<Atom>& atoms, std::size_t n)> adjust;
 };
 
-inline Backend backend_maker(std::string name, NnBackendOptions options = {}) {
+inline Backend backend_maker(std::string name, ComponentOptions options = {}) {
   return {std::move(name), options, nullptr};
 }
 

@@ -14,8 +14,8 @@ namespace nncd {
 namespace {
 
 auto cgal_maker(int bucket_size) {
-  NnBackendOptions options;
-  options.cgal_kd.bucket_size = bucket_size;
+  ComponentOptions options;
+  options.set("bucket_size", bucket_size);
   return test::backend_maker("cgal_kd", options);
 }
 

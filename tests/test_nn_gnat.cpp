@@ -16,8 +16,11 @@ namespace nncd {
 namespace {
 
 auto gnat_maker(GnatOptions gnat) {
-  NnBackendOptions options;
-  options.gnat = gnat;
+  // Through the registry's option schema, as a user of the factory sets them.
+  ComponentOptions options;
+  options.set("degree", gnat.degree).set("min_degree", gnat.min_degree).set("max_degree", gnat.max_degree);
+  options.set("max_num_pts_per_leaf", gnat.max_num_pts_per_leaf).set("removed_cache_size", gnat.removed_cache_size);
+  options.set("rebalancing", gnat.rebalancing ? "on" : "off").set("seed", static_cast<long long>(gnat.seed));
   return test::backend_maker("gnat", options);
 }
 

@@ -11,8 +11,8 @@ namespace nncd {
 namespace {
 
 auto kd_maker(int leaf_size) {
-  NnBackendOptions options;
-  options.kd_tree.leaf_size = leaf_size;
+  ComponentOptions options;
+  options.set("leaf_size", leaf_size);
   return test::backend_maker("kd_tree", options);
 }
 

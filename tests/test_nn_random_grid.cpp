@@ -28,11 +28,14 @@ std::vector<Id> iota_ids(std::size_t n) {
 // For the harness: designed for the radius r_n it queries with (0.5 when it
 // has fewer than two states, as the harness does); larger radii scan.
 test::Backend grid_maker(RandomGridOptions base = {}) {
-  NnBackendOptions options;
-  options.random_grid = base;
-  options.random_grid.beyond_radius = GridBeyondRadius::kLinearScan;
-  return {"random_grid", options, [](NnBackendOptions& o, const std::vector<Atom>& atoms, std::size_t n) {
-            o.random_grid.radius = n > 1 ? connection_radius(atoms, n, 1.0).r_n : 0.5;
+  // Through the registry's option schema, as a user of the factory sets them.
+  ComponentOptions options;
+  options.set("target_recall", base.target_recall).set("grids", base.grids);
+  options.set("cell_side_factor", base.cell_side_factor).set("seed", static_cast<long long>(base.seed));
+  options.set("model", base.model == GridRecallModel::kWorstCase ? "worst_case" : "uniform_pairs");
+  options.set("max_grids", base.max_grids).set("beyond_radius", "linear_scan");
+  return {"random_grid", options, [](ComponentOptions& o, const std::vector<Atom>& atoms, std::size_t n) {
+            o.set("radius", n > 1 ? connection_radius(atoms, n, 1.0).r_n : 0.5);
           }};
 }
 

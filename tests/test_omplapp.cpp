@@ -272,7 +272,7 @@ std::vector<bool> answers(const Problem& p, const std::vector<std::vector<double
   for (bool field : {true, false}) {
     CheckerOptions options;
     options.clearance_field = field;
-    auto checker = p.make_checker(CheckerKind::kFcl, options);
+    auto checker = p.make_checker("fcl", options);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const bool valid = checker->valid(poses[i].data());
       if (field)
@@ -383,7 +383,7 @@ TEST_F(OmplAppProblem, MazePlanar) {
 TEST_F(OmplAppProblem, AnswersMatchFclCalledTheOmplAppWayOnRandomPoses) {
   for (const char* name : {"wall_hole.cfg", "l_slot.cfg", "maze_planar.cfg"}) {
     const Problem p = load_omplapp_problem(kProblems + name);
-    auto ours = p.make_checker(CheckerKind::kFcl);
+    auto ours = p.make_checker("fcl");
     peers::OmplAppFclChecker peer(*p.scene);
     Rng rng(7);
     const bool planar = p.scene->pose == PoseKind::kPlanar;

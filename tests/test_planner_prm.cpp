@@ -58,7 +58,7 @@ PlanRun run_planner(Planner planner, const Problem& problem, const PlannerOption
   return with_problem_space(problem, [&](const auto& space) {
     CheckerOptions inflated;
     inflated.margin = safe_margin(problem, space, options);
-    const auto checker = problem.make_checker(CheckerKind::kFcl, inflated);
+    const auto checker = problem.make_checker({}, inflated);
     StateStore store(space.state_size());
     const auto nn = make_index(backend, space, store);
     CountingChecker cd{*checker};

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "nncd/space/spec.hpp"
@@ -20,9 +21,8 @@ namespace {
 
 using State = std::vector<double>;
 
-const std::vector<CheckerKind> kRigidKinds = {CheckerKind::kFcl, CheckerKind::kCcdGjk, CheckerKind::kCcdMpr,
-                                              CheckerKind::kBox};
-const std::vector<CheckerKind> kConvexKinds = {CheckerKind::kFcl, CheckerKind::kCcdGjk, CheckerKind::kCcdMpr};
+const std::vector<std::string> kRigidKinds = {"fcl", "box", "ccd_gjk", "ccd_mpr"};
+const std::vector<std::string> kConvexKinds = {"fcl", "ccd_gjk", "ccd_mpr"};
 
 struct Pose {
   const char* what;
@@ -31,14 +31,13 @@ struct Pose {
 };
 
 // Every pose under every kind, each answer reported with its pose and kind.
-void expect_answers(const Problem& problem, const std::vector<CheckerKind>& kinds, const std::vector<Pose>& poses,
+void expect_answers(const Problem& problem, const std::vector<std::string>& kinds, const std::vector<Pose>& poses,
                     const CheckerOptions& options = {}) {
-  for (CheckerKind kind : kinds) {
+  for (const std::string& kind : kinds) {
     const auto checker = problem.make_checker(kind, options);
     for (const Pose& pose : poses) {
       ASSERT_EQ(pose.state.size(), static_cast<std::size_t>(checker->state_size())) << pose.what;
-      EXPECT_EQ(checker->valid(pose.state.data()), pose.valid)
-          << problem.name << ", " << checker_kind_name(kind) << ": " << pose.what;
+      EXPECT_EQ(checker->valid(pose.state.data()), pose.valid) << problem.name << ", " << kind << ": " << pose.what;
     }
   }
 }
@@ -50,7 +49,7 @@ State with_pose(State state, int robot, const State& pose) {
 }
 
 // Whether some point of the straight line from start to goal is invalid.
-bool straight_line_collides(const Problem& problem, CheckerKind kind) {
+bool straight_line_collides(const Problem& problem, const std::string& kind) {
   const auto checker = problem.make_checker(kind);
   State q(problem.start.size());
   for (int i = 0; i <= 1000; ++i) {
@@ -108,10 +107,22 @@ TEST(Hypercube, KnownAnswers) {
       {"out of bounds", {1.1, 0.5}, false},
       {"out of bounds (negative)", {-0.01, 0.0}, false},
   };
-  // The hypercube has its own checker whatever the kind.
-  expect_answers(p, kRigidKinds, poses);
-  EXPECT_EQ(p.make_checker(CheckerKind::kBox)->name(), "hypercube");
-  EXPECT_TRUE(straight_line_collides(p, CheckerKind::kFcl));
+  // The hypercube has its own checker; a rigid-body checker is refused, not
+  // silently replaced by it.
+  expect_answers(p, {"hypercube", ""}, poses);
+  EXPECT_EQ(p.make_checker()->name(), "hypercube");
+  EXPECT_EQ(p.default_checker(), "hypercube");
+  for (const std::string& kind : kRigidKinds) {
+    try {
+      p.make_checker(kind);
+      ADD_FAILURE() << kind << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("checker " + kind + " does not check the hypercube (expected: hypercube)"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_TRUE(straight_line_collides(p, "hypercube"));
 }
 
 TEST(Hypercube, MeasureAndDimension) {
@@ -119,7 +130,7 @@ TEST(Hypercube, MeasureAndDimension) {
   const double side = std::pow(0.5, 1.0 / 8);
   EXPECT_NEAR(std::pow(p.hypercube->upper - p.hypercube->lower, 8), 0.5, 1e-12);
   const State centre(8, 0.5), outside(8, 0.5 - side / 2 - 0.01);
-  expect_answers(p, {CheckerKind::kFcl},
+  expect_answers(p, {"hypercube"},
                  {{"start", p.start, true},
                   {"goal", p.goal, true},
                   {"centre", centre, false},
@@ -133,9 +144,9 @@ TEST(Hypercube, MeasureAndDimension) {
 
 TEST(Hypercube, MuZeroHasNoObstacle) {
   const Problem p = make_scenario("hypercube:d=4,mu=0");
-  expect_answers(p, {CheckerKind::kFcl},
+  expect_answers(p, {"hypercube"},
                  {{"start", p.start, true}, {"goal", p.goal, true}, {"exact centre", State(4, 0.5), true}});
-  EXPECT_FALSE(straight_line_collides(p, CheckerKind::kFcl));
+  EXPECT_FALSE(straight_line_collides(p, "hypercube"));
   EXPECT_EQ(p.triangle_count(), 0u);
 }
 
@@ -163,7 +174,7 @@ TEST(Grid3d, KnownAnswers) {
       {"robot 0 out of bounds", with_pose(p.start, 0, {-0.5, 0, 0, 0, 0, 0, 1}), false},
   };
   expect_answers(p, kRigidKinds, poses);
-  for (CheckerKind kind : kRigidKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << checker_kind_name(kind);
+  for (const std::string& kind : kRigidKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << kind;
 }
 
 TEST(Grid3d, ExtremeJitterKeepsNodesFree) {
@@ -175,7 +186,7 @@ TEST(Grid3d, ExtremeJitterKeepsNodesFree) {
     const Problem p = make_grid3d(params);
     const double half_turn_z = std::sqrt(0.5);
     // Every node, both robots' axis-aligned poses, robot 1 parked at the far corner.
-    const auto checker = p.make_checker(CheckerKind::kBox);
+    const auto checker = p.make_checker("box");
     for (int i = 0; i <= 3; ++i)
       for (int j = 0; j <= 3; ++j)
         for (int k = 0; k <= 3; ++k) {
@@ -207,7 +218,7 @@ TEST(Cubicles, KnownAnswers) {
       {"robot 0 out of bounds (above the ceiling)", with_pose(p.start, 0, {1.2, 4.0, 3.5, 0, 0, 0, 1}), false},
   };
   expect_answers(p, kRigidKinds, poses);
-  for (CheckerKind kind : kRigidKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << checker_kind_name(kind);
+  for (const std::string& kind : kRigidKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << kind;
 }
 
 TEST(Cubicles, EveryRobotCountIsFree) {
@@ -260,8 +271,8 @@ TEST(RandomPolygons, KnownAnswers) {
       {"robot 0 out of bounds", with_pose(p.start, 0, {-1.0, 50.0, 0.0}), false},
   };
   expect_answers(p, kConvexKinds, poses);
-  for (CheckerKind kind : kConvexKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << checker_kind_name(kind);
-  EXPECT_THROW(p.make_checker(CheckerKind::kBox), InputError);  // polygons are not boxes
+  for (const std::string& kind : kConvexKinds) EXPECT_TRUE(straight_line_collides(p, kind)) << kind;
+  EXPECT_THROW(p.make_checker("box"), InputError);  // polygons are not boxes
 }
 
 TEST(RandomPolygons, RobotsSitInsideTheObstacleSlab) {
@@ -294,8 +305,7 @@ TEST(Scenarios, StartAndGoalKeepAMargin) {
   options.margin = 0.05;
   for (const char* spec : {"grid3d", "cubicles:robots=6", "random_polygons"}) {
     const Problem p = make_scenario(spec);
-    expect_answers(p, {CheckerKind::kFcl, CheckerKind::kCcdGjk}, {{"start", p.start, true}, {"goal", p.goal, true}},
-                   options);
+    expect_answers(p, {"fcl", "ccd_gjk"}, {{"start", p.start, true}, {"goal", p.goal, true}}, options);
   }
 }
 
@@ -402,15 +412,29 @@ TEST(ScenarioSpec, NamesAndHelp) {
   EXPECT_EQ(i, names.size());
 }
 
-TEST(CheckerKinds, ParseAndName) {
-  for (CheckerKind kind : kRigidKinds) EXPECT_EQ(parse_checker_kind(checker_kind_name(kind)), kind);
-  EXPECT_EQ(parse_checker_kind("CCD_GJK"), CheckerKind::kCcdGjk);
+TEST(CheckerRegistry, NamesAndErrors) {
+  std::vector<std::string> rigid;
+  for (const CheckerEntry& e : checkers().entries())
+    if (e.make_scene != nullptr) rigid.push_back(e.info.name);
+  EXPECT_EQ(rigid, kRigidKinds);  // every rigid-body checker is cross-checked in this file
+  EXPECT_EQ(checkers().names().front(), "fcl");
+  const Problem p = make_scenario("grid3d");
+  EXPECT_EQ(p.default_checker(), "fcl");
+  EXPECT_EQ(p.make_checker()->name(), p.make_checker("fcl")->name());
+  EXPECT_EQ(checkers_for(*p.scene), kRigidKinds);  // boxes: every rigid-body checker applies
+  EXPECT_EQ(checkers_for(*make_scenario("random_polygons").scene), kConvexKinds);
   try {
-    parse_checker_kind("gjk");
+    p.make_checker("gjk");
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("'gjk'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("fcl, ccd_gjk, ccd_mpr, box"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unknown checker 'gjk'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fcl, box, ccd_gjk, ccd_mpr, hypercube"), std::string::npos) << e.what();
+  }
+  try {
+    p.make_checker("hypercube");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not check a rigid-body scene"), std::string::npos) << e.what();
   }
 }
 

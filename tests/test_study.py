@@ -170,6 +170,19 @@ def main():
     args = ap.parse_args()
     nncd = os.path.abspath(args.nncd)
 
+    # Every component the study's jobs name is in the binary's registry
+    # (`nncd list --json`), and a name that is not is reported, not run.
+    sys.path.insert(0, os.path.join(ROOT, "tools"))
+    import study
+    registry = study.read_registry(nncd)
+    full_jobs = study.enumerate_jobs("full") + study.enumerate_jobs("quick")
+    check(study.unregistered_names(registry, full_jobs) == [], "every planner, backend, connection, checker and "
+          "scenario of the full and quick studies is registered in nncd")
+    fake = study.Job("x", {}, 1, ["plan", "--planner", "prm", "--nn", "kd_tree", "--scenario", "maze:seed=1"],
+                     "x", "x", 1)
+    check(study.unregistered_names(registry, [fake]) == ["--planner prm", "--scenario maze:seed=1"],
+          "unregistered names in a job are reported")
+
     with tempfile.TemporaryDirectory() as tmp:
         whole, shards = os.path.join(tmp, "whole"), os.path.join(tmp, "shards")
         common = [PY, STUDY, "--tiny", "--nncd", nncd]

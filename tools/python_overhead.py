@@ -25,7 +25,7 @@ def main():
     ap.add_argument("--reps", type=int, default=7)
     ap.add_argument("--backend", default="kd_tree")
     args = ap.parse_args()
-    print(f"| space | query | m | Python | C++ loop | ratio (median) | range |\n|---|---|---|---|---|---|---|")
+    print("| space | query | m | Python | C++ loop | ratio (median) | range |\n|---|---|---|---|---|---|---|")
     for spec in args.spaces.split(","):
         space = nncd.Space(spec)
         index = nncd.Index(spec, backend=args.backend).add(space.sample(args.n, seed=1))

@@ -258,6 +258,31 @@ def enumerate_jobs(mode, seeds=None, only=None):
     return jobs
 
 
+# The flags of `nncd plan` that name a registered component, and the kind of
+# `nncd list --json` that holds the names.
+REGISTRY_FLAGS = {"--planner": "planners", "--nn": "nn_backends", "--connect": "connections",
+                  "--checker": "checkers", "--scenario": "scenarios"}
+
+
+def unregistered_names(registry, jobs):
+    """Every "flag name" of the jobs that the binary's registry does not hold."""
+    known = {flag: {e["name"] for e in registry[kind]} for flag, kind in REGISTRY_FLAGS.items()}
+    bad = set()
+    for job in jobs:
+        for flag, value in zip(job.argv, job.argv[1:]):
+            if flag in known and value.split(":")[0] not in known[flag]:
+                bad.add(f"{flag} {value}")
+    return sorted(bad)
+
+
+def read_registry(nncd):
+    """The binary's components, as `nncd list --json` prints them."""
+    res = subprocess.run([nncd, "list", "--json"], capture_output=True, text=True)
+    if res.returncode != 0:
+        raise SystemExit(f"study: '{nncd} list --json' failed: {res.stderr.strip()}")
+    return json.loads(res.stdout)
+
+
 def manifest(jobs):
     text = json.dumps([[j.id, j.argv] for j in jobs], separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
@@ -465,6 +490,9 @@ def main(argv=None):
         return 0
     if not os.access(args.nncd, os.X_OK):
         ap.error(f"--nncd: '{args.nncd}' is not an executable (build the release preset first)")
+    unknown = unregistered_names(read_registry(args.nncd), mine)
+    if unknown:
+        ap.error(f"{args.nncd} has no component named by: {', '.join(unknown)} (see `nncd list`)")
 
     os.makedirs(args.out, exist_ok=True)
     name = "runs.jsonl" if count == 1 else f"runs.shard-{index}-of-{count}.jsonl"

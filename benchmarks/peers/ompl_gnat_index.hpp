@@ -7,8 +7,11 @@
 // wrapper converts each query to an OMPL state (a few stores, outside the
 // search) and reports distances with nncd's distance for the results only.
 
+// The OMPL header below uses std::cout without including <iostream>: a block
+// of its own ahead of them, so that sorting includes cannot move it after.
+#include <iostream>
+
 #include <ompl/datastructures/NearestNeighborsGNATNoThreadSafety.h>
-#include <iostream>  // the OMPL header below uses std::cout without including it
 
 #include "nncd/nn/index.hpp"
 #include "nncd/ompl/space.hpp"

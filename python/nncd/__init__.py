@@ -103,7 +103,7 @@ class Index:
         return self._index.all_pairs(float(r))
 
 
-def collide(problem, poses, checker="fcl"):
+def collide(problem, poses, checker=""):
     """Whether each pose (row of `poses`, in the problem's state layout) is
     collision-free: a bool array. `problem` is an OMPL.app .cfg file or a
     scenario spec ("cubicles:robots=2"); `checker` as `nncd collide`'s."""

@@ -19,9 +19,15 @@
 #include <string>
 
 #include "nncd/collision/checker.hpp"
-#include "nncd/scenario/problem.hpp"
 
 namespace nncd {
+
+/// The hypercube scenario's world: a point robot in [0,1]^d and one
+/// axis-aligned obstacle [lower, upper]^d centred in it.
+struct HypercubeWorld {
+  int dimension = 2;
+  double lower = 0.25, upper = 0.75;
+};
 
 class HypercubeChecker final : public Checker {
  public:

@@ -1,43 +1,62 @@
 #pragma once
 // Every NN backend by name, for any dispatched space: what the CLI, the
-// planners and the benchmarks choose at run time. Compiled once, in
-// src/nn_factory.cpp, for every type of DispatchedSpaces, so callers do not
-// pay for compiling CGAL and the trees again.
+// planners, the benchmarks and the OMPL adapter choose at run time. Each
+// backend is one registry entry (lib/src/nn/backends/<name>.cpp) compiled
+// once for every type of DispatchedSpaces, so includers of this header pay
+// for no backend (docs/DESIGN.md, "The registry").
 //
-//   linear       the oracle (exact, O(n) per query)
-//   kd_tree      nncd's kd-tree (exact; dynamic)
-//   gnat         nncd's GNAT (exact, metric only)
-//   cgal_kd      CGAL's Kd_tree with nncd's distance (exact)
-//   random_grid  randomly shifted grids for R-NN and all pairs (approximate;
-//                needs the radius in options.grid.radius)
+// Capabilities of a backend entry: "exact" or "approximate"; the queries it
+// answers, "nearest", "knn", "within", "all_pairs"; "insert" and "remove"
+// when it grows and shrinks one state at a time.
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "nncd/nn/cgal_kd.hpp"
-#include "nncd/nn/gnat.hpp"
+#include "nncd/core/registry.hpp"
 #include "nncd/nn/index.hpp"
-#include "nncd/nn/kd_tree.hpp"
-#include "nncd/nn/random_grid.hpp"
+#include "nncd/space/dispatch.hpp"
 
 namespace nncd {
 
-struct NnBackendOptions {
-  KdTreeOptions kd_tree;
-  GnatOptions gnat;
-  CgalKdOptions cgal_kd;
-  RandomGridOptions random_grid;
+template <class S>
+using IndexMaker = std::unique_ptr<NearestNeighbors> (*)(const S& space, const StateStore& store,
+                                                         const ResolvedOptions& options);
+
+struct NnBackendEntry {
+  ComponentInfo info;
+  PerSpace<IndexMaker> make;
 };
 
-/// The names make_index() accepts, in the order above.
+/// Every backend, in the order `nncd list` shows them.
+const Registry<NnBackendEntry>& nn_backends();
+
+/// The names make_index() accepts.
 const std::vector<std::string>& nn_backend_names();
 
-/// A new, empty index of the named backend over `store`; an unknown name or
-/// a backend that cannot serve the space throws InputError saying why.
+/// A new, empty index of the named backend over `store`, its options checked
+/// against the entry's schema; an unknown name, a bad option or a backend that
+/// cannot serve the space throws InputError saying why.
 template <Space S>
 std::unique_ptr<NearestNeighbors> make_index(std::string_view backend, const S& space, const StateStore& store,
-                                             const NnBackendOptions& options = {});
+                                             const ComponentOptions& options = {}) {
+  const NnBackendEntry& entry = nn_backends().at(backend);
+  const ResolvedOptions resolved(entry.info, options);
+  try {
+    return entry.make.template get<S>()(space, store, resolved);
+  } catch (const std::invalid_argument& e) {  // a backend's constructor refusing the space or store
+    throw InputError("NN backend " + entry.info.name + ": " + e.what());
+  }
+}
+
+/// `options` with radius=r added when the backend's schema has a radius and
+/// none was given: how a caller that knows its R-NN radius configures any
+/// backend (random_grid is built for one radius; the others take none).
+ComponentOptions with_radius(std::string_view backend, ComponentOptions options, double radius);
+
+/// The NN-query capability word of `query` ("nearest", "knn", ...).
+std::string_view nn_query_capability(NnQuery query);
 
 }  // namespace nncd

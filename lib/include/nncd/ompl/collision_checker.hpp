@@ -85,7 +85,7 @@ namespace nncd {
 
 /// Which nncd checker use_nncd_collision_checker builds (Problem::make_checker).
 struct OmplCollisionOptions {
-  CheckerKind kind = CheckerKind::kFcl;
+  std::string kind;        // a checker name (collision/checker_registry.hpp); empty: the problem's default
   CheckerOptions checker;  // margin, bounding volume, clearance field
 };
 

@@ -53,6 +53,10 @@
 #include <utility>
 #include <vector>
 
+// The GNAT headers below use std::cout without including <iostream>: a block
+// of its own ahead of them, so that sorting includes cannot move it after.
+#include <iostream>
+
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/datastructures/NearestNeighbors.h>
 #include <ompl/datastructures/NearestNeighborsGNAT.h>
@@ -60,7 +64,6 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/Exception.h>
 #include <boost/property_map/property_map.hpp>
-#include <iostream>  // the GNAT headers use std::cout without including it
 
 #include "nncd/core/error.hpp"
 #include "nncd/nn/factory.hpp"
@@ -77,16 +80,10 @@ inline constexpr const char* kDefaultOmplBackend = "kd_tree";
 inline const std::vector<std::string>& ompl_backend_names() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    const RealVector probe(1);
-    const StateStore store(1);
-    NnBackendOptions options;
-    options.random_grid.radius = 1.0;
-    for (const std::string& name : nn_backend_names()) {
-      const auto index = make_index(name, probe, store, options);
-      bool all = index->exact();
-      for (NnQuery q : {NnQuery::kNearest, NnQuery::kNearestK, NnQuery::kWithin, NnQuery::kInsert, NnQuery::kRemove})
-        all = all && index->supports(q);
-      if (all) out.push_back(name);
+    for (const NnBackendEntry& e : nn_backends().entries()) {
+      bool all = e.info.has("exact");
+      for (const char* query : {"nearest", "knn", "within", "insert", "remove"}) all = all && e.info.has(query);
+      if (all) out.push_back(e.info.name);
     }
     return out;
   }();

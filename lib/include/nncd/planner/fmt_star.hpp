@@ -42,8 +42,10 @@
 // is cut as in sPRM*; the expansion stops at the next vertex it would
 // process). Deterministic for a seed and an exact index backend.
 
+#include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/batch_roadmap.hpp"
 #include "nncd/planner/fmt_expansion.hpp"
@@ -70,5 +72,17 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
   write_path(fmt_tree_path(tree), store, vertices, result);
   return result;
 }
+
+/// fmt_star in the planner registry (planner/registry.hpp).
+struct FmtStarPlanner {
+  static constexpr const char* name = "fmt_star";
+  static ComponentInfo info() {
+    return {name, "FMT*: a batch of samples and a lazy expansion from the start", {"batch"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return fmt_star(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

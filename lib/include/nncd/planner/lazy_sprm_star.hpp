@@ -27,8 +27,10 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/batch_roadmap.hpp"
 #include "nncd/planner/lpa_star.hpp"
@@ -83,5 +85,17 @@ PlannerResult lazy_sprm_star(const S& space, const std::vector<double>& start, c
   write_path(path, store, vertices, result);
   return result;
 }
+
+/// lazy_sprm_star in the planner registry (planner/registry.hpp).
+struct LazySprmStarPlanner {
+  static constexpr const char* name = "lazy_sprm_star";
+  static ComponentInfo info() {
+    return {name, "Lazy-sPRM*: the sPRM* roadmap with LP only on the edges of candidate paths", {"batch"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return lazy_sprm_star(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

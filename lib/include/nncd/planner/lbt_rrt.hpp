@@ -53,6 +53,7 @@
 #include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/tree.hpp"
 #include "nncd/planner/tree_lower_bound.hpp"
@@ -194,5 +195,17 @@ PlannerResult lbt_rrt(const S& space, const std::vector<double>& start, const st
   detail::LbtRrt<S, Cd, Lp> planner(space, start, goal, nn, store, cd, lp, options);
   return planner.run(time_graph);
 }
+
+/// lbt_rrt in the planner registry (planner/registry.hpp).
+struct LbtRrtPlanner {
+  static constexpr const char* name = "lbt_rrt";
+  static ComponentInfo info() {
+    return {name, "LBT-RRT as OMPL 1.5's LBTRRT runs it (near-optimal, lower-bound tree)", {"tree"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return lbt_rrt(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

@@ -85,6 +85,7 @@
 #include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/batch_roadmap.hpp"
 #include "nncd/planner/fmt_expansion.hpp"
@@ -246,5 +247,17 @@ PlannerResult mplb(const S& space, const std::vector<double>& start, const std::
   }
   return result;
 }
+
+/// mplb in the planner registry (planner/registry.hpp).
+struct MplbPlanner {
+  static constexpr const char* name = "mplb";
+  static ComponentInfo info() {
+    return {name, "MPLB: anytime FMT* over growing batches, guided by cost-to-go lower bounds", {"batch"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return mplb(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

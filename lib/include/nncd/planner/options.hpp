@@ -8,6 +8,7 @@
 #include <string>
 
 #include "nncd/core/error.hpp"
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 
 namespace nncd {
@@ -62,23 +63,29 @@ struct PlannerOptions {
   double epsilon = 0.4;
 };
 
-/// "rnn", "knn", "rnn-heuristic"; InputError naming the text otherwise.
-inline Connection parse_connection(const std::string& text) {
-  if (text == "rnn") return Connection::kRadius;
-  if (text == "knn") return Connection::kKNearest;
-  if (text == "rnn-heuristic") return Connection::kRadiusHeuristic;
-  throw InputError("unknown connection '" + text + "': expected rnn, knn or rnn-heuristic");
+/// A connection scheme in the registry (docs/DESIGN.md, "The registry").
+struct ConnectionEntry {
+  ComponentInfo info;
+  Connection connection;
+};
+
+/// Every connection scheme, in the order `nncd list` shows them.
+inline const Registry<ConnectionEntry>& connections() {
+  static const Registry<ConnectionEntry> registry(
+      "connection",
+      {{{"rnn", "every neighbour within r_n (Eq. 1)", {"within"}, {}}, Connection::kRadius},
+       {{"knn", "the k_n nearest neighbours", {"knn"}, {}}, Connection::kKNearest},
+       {{"rnn-heuristic", "within r_n over the factors where it stays small (paper Sec. 5.3)", {"within"}, {}},
+        Connection::kRadiusHeuristic}});
+  return registry;
 }
 
+/// A registered name; InputError naming the text and the choices otherwise.
+inline Connection parse_connection(const std::string& text) { return connections().at(text).connection; }
+
 inline std::string connection_name(Connection connection) {
-  switch (connection) {
-    case Connection::kRadius:
-      return "rnn";
-    case Connection::kKNearest:
-      return "knn";
-    case Connection::kRadiusHeuristic:
-      return "rnn-heuristic";
-  }
+  for (const ConnectionEntry& e : connections().entries())
+    if (e.connection == connection) return e.info.name;
   return "?";
 }
 

@@ -48,8 +48,10 @@
 // and an exact index backend.
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/tree.hpp"
 
@@ -149,5 +151,17 @@ PlannerResult rrt_star(const S& space, const std::vector<double>& start, const s
   detail::RrtStar<S, Cd, Lp> planner(space, start, goal, nn, store, cd, lp, options);
   return planner.run(time_graph);
 }
+
+/// rrt_star in the planner registry (planner/registry.hpp).
+struct RrtStarPlanner {
+  static constexpr const char* name = "rrt_star";
+  static ComponentInfo info() {
+    return {name, "RRT* as OMPL 1.5's RRTstar runs it (delayed collision checking)", {"tree"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return rrt_star(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

@@ -22,8 +22,10 @@
 // Not solved when start or goal is invalid or no path exists. The same
 // seed and index backend give the same result (exact backends agree).
 
+#include <utility>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/planner/batch_roadmap.hpp"
 
@@ -55,5 +57,17 @@ PlannerResult sprm_star(const S& space, const std::vector<double>& start, const 
   write_path(path, store, vertices, result);
   return result;
 }
+
+/// sprm_star in the planner registry (planner/registry.hpp).
+struct SprmStarPlanner {
+  static constexpr const char* name = "sprm_star";
+  static ComponentInfo info() {
+    return {name, "sPRM*: a batch roadmap, LP on every candidate edge, then one search", {"batch"}, {}};
+  }
+  template <class... Args>
+  static PlannerResult run(Args&&... args) {
+    return sprm_star(std::forward<Args>(args)...);
+  }
+};
 
 }  // namespace nncd

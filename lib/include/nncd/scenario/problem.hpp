@@ -7,27 +7,14 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nncd/collision/checker.hpp"
+#include "nncd/collision/hypercube_checker.hpp"
 #include "nncd/collision/scene.hpp"
 
 namespace nncd {
-
-/// The hypercube scenario's world: a point robot in [0,1]^d and one
-/// axis-aligned obstacle [lower, upper]^d centred in it.
-struct HypercubeWorld {
-  int dimension = 2;
-  double lower = 0.25, upper = 0.75;
-};
-
-/// Which checker valid(state) runs on a rigid-body scene.
-enum class CheckerKind {
-  kFcl,     // FCL BVH models of the meshes (surface contact, as OMPL.app)
-  kCcdGjk,  // libccd GJK on the convex parts (solids)
-  kCcdMpr,  // libccd MPR on the convex parts (solids)
-  kBox,     // analytic boxes (solids)
-};
 
 struct Problem {
   /// Canonical name: the scenario spec with every key explicit
@@ -48,18 +35,16 @@ struct Problem {
   std::size_t triangle_count() const;
   int state_size() const;
 
-  /// The checker of this problem; `kind` applies to rigid-body scenes (the
-  /// hypercube has its own analytic checker). Throws InputError when the
-  /// scene lacks the representation `kind` needs (no boxes, no convex parts).
-  std::unique_ptr<Checker> make_checker(CheckerKind kind = CheckerKind::kFcl, const CheckerOptions& options = {}) const;
+  /// The named checker of this problem (collision/checker_registry.hpp; empty:
+  /// default_checker()). Throws InputError for a checker of another world
+  /// (box on the hypercube) or one the scene lacks the representation for.
+  std::unique_ptr<Checker> make_checker(std::string_view checker = {}, const CheckerOptions& options = {}) const;
+  /// fcl for rigid-body scenes, hypercube for the hypercube.
+  std::string default_checker() const;
 
   /// Writes the geometry as Wavefront OBJ, robots at the start state, one
   /// object ("o") per body; the hypercube writes its first three axes.
   void write_obj(std::ostream& out) const;
 };
-
-/// Parses "fcl", "ccd_gjk", "ccd_mpr", "box"; InputError otherwise.
-CheckerKind parse_checker_kind(const std::string& text);
-std::string checker_kind_name(CheckerKind kind);
 
 }  // namespace nncd

@@ -33,6 +33,7 @@
 #include <string_view>
 #include <vector>
 
+#include "nncd/core/registry.hpp"
 #include "nncd/scenario/problem.hpp"
 
 namespace nncd {
@@ -84,5 +85,9 @@ std::vector<std::string> scenario_names();
 /// One line per scenario: its name, what it is, its keys with range and
 /// default; for --help texts.
 std::string scenario_help();
+
+/// The scenario table as registry entries (name, summary, keys with their
+/// accepted range and default), for `nncd list`.
+std::vector<ComponentInfo> scenario_infos();
 
 }  // namespace nncd

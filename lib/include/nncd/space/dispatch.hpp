@@ -4,6 +4,7 @@
 // the spec names, so everything under it runs on inlined distances. Specs
 // with no typed equivalent run on CompoundSpace.
 
+#include <tuple>
 #include <utility>
 
 #include "nncd/space/compound.hpp"
@@ -21,11 +22,65 @@ namespace nncd {
 /// Every type with_space() can call its callable with. Code compiled once
 /// for all of them writes NNCD_FOR_EACH_DISPATCHED_SPACE(X) with a macro X
 /// that explicitly instantiates for one type.
-#define NNCD_FOR_EACH_DISPATCHED_SPACE(X)                                                                \
-  X(::nncd::RealVector)                                                                                  \
-  X(::nncd::RealVectorL1) X(::nncd::SO2) X(::nncd::SO3) X(::nncd::Torus) X(::nncd::SE2) X(::nncd::SE3)   \
-      X(::nncd::Power<::nncd::SE2>) X(::nncd::Power<::nncd::SE3>) X(::nncd::Power<::nncd::Euclidean<2>>) \
-          X(::nncd::Power<::nncd::Euclidean<3>>) X(::nncd::CompoundSpace)
+// One type a line, by hand: clang-format 14 re-wraps macro lists on every pass.
+// clang-format off
+#define NNCD_FOR_EACH_DISPATCHED_SPACE(X)  \
+  X(::nncd::RealVector)                    \
+  X(::nncd::RealVectorL1)                  \
+  X(::nncd::SO2)                           \
+  X(::nncd::SO3)                           \
+  X(::nncd::Torus)                         \
+  X(::nncd::SE2)                           \
+  X(::nncd::SE3)                           \
+  X(::nncd::Power<::nncd::SE2>)            \
+  X(::nncd::Power<::nncd::SE3>)            \
+  X(::nncd::Power<::nncd::Euclidean<2>>)   \
+  X(::nncd::Power<::nncd::Euclidean<3>>)   \
+  X(::nncd::CompoundSpace)
+// clang-format on
+
+template <class... T>
+struct TypeList {};
+
+namespace dispatch_detail {
+template <class List>
+struct DropFirst;
+template <class First, class... Rest>
+struct DropFirst<TypeList<First, Rest...>> {
+  using type = TypeList<Rest...>;
+};
+#define NNCD_DISPATCHED_SPACE_LIST_ITEM(S) , S
+}  // namespace dispatch_detail
+
+/// The same types as a type list, for tables with one entry per space
+/// (PerSpace below).
+using DispatchedSpaces = typename dispatch_detail::DropFirst<
+    TypeList<void NNCD_FOR_EACH_DISPATCHED_SPACE(NNCD_DISPATCHED_SPACE_LIST_ITEM)>>::type;
+#undef NNCD_DISPATCHED_SPACE_LIST_ITEM
+
+/// One value of Fn<S> for every dispatched space S: a table of function
+/// pointers, say, each instantiated where the table is built.
+template <template <class> class Fn, class List = DispatchedSpaces>
+class PerSpace;
+template <template <class> class Fn, class... S>
+class PerSpace<Fn, TypeList<S...>> {
+ public:
+  PerSpace() = default;
+  /// `make.template operator()<S>()` gives the value for S.
+  template <class Make>
+  static PerSpace build(Make&& make) {
+    PerSpace out;
+    out.values_ = std::tuple<Fn<S>...>(make.template operator()<S>()...);
+    return out;
+  }
+  template <class T>
+  const Fn<T>& get() const {
+    return std::get<Fn<T>>(values_);
+  }
+
+ private:
+  std::tuple<Fn<S>...> values_;
+};
 
 template <class F>
 decltype(auto) with_space(const SpaceSpec& spec, F&& f) {

@@ -1,14 +1,11 @@
-// Problem: m, the checker of each kind, OBJ export, checker-kind names.
+// Problem: m, its checker by name, OBJ export.
 
 #include "nncd/scenario/problem.hpp"
 
 #include <algorithm>
 #include <cctype>
 
-#include "nncd/collision/box_checker.hpp"
-#include "nncd/collision/ccd_checker.hpp"
-#include "nncd/collision/fcl_checker.hpp"
-#include "nncd/collision/hypercube_checker.hpp"
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/io/mesh_io.hpp"
@@ -24,15 +21,6 @@ const Scene& scene_of(const Problem& problem) {
   return *problem.scene;
 }
 
-// Which body of `scene` is not exactly what `exact` asks for, or "".
-template <class Exact>
-std::string first_inexact(const Scene& scene, Exact exact) {
-  if (!exact(scene.obstacles)) return "the world";
-  for (int r = 0; r < scene.robot_count(); ++r)
-    if (!exact(scene.robots[r])) return "robot " + std::to_string(r);
-  return "";
-}
-
 }  // namespace
 
 std::size_t Problem::triangle_count() const {
@@ -45,31 +33,12 @@ int Problem::state_size() const {
   return scene ? scene->state_size() : 0;
 }
 
-std::unique_ptr<Checker> Problem::make_checker(CheckerKind kind, const CheckerOptions& options) const {
-  if (hypercube) return std::make_unique<HypercubeChecker>(*hypercube, options);
-  const Scene& s = scene_of(*this);
-  switch (kind) {
-    case CheckerKind::kFcl:
-      return std::make_unique<FclChecker>(s, options);
-    case CheckerKind::kCcdGjk:
-    case CheckerKind::kCcdMpr: {
-      const std::string body = first_inexact(s, [](const Geometry& g) { return g.convex_exact; });
-      if (!body.empty())
-        throw InputError("problem '" + name + "': checker " + checker_kind_name(kind) + " needs convex parts, but " +
-                         body + " is a mesh; use fcl");
-      return std::make_unique<CcdChecker>(s, kind == CheckerKind::kCcdGjk ? CcdAlgorithm::kGjk : CcdAlgorithm::kMpr,
-                                          options);
-    }
-    case CheckerKind::kBox: {
-      const std::string body = first_inexact(s, [](const Geometry& g) { return g.boxes_exact; });
-      if (!body.empty())
-        throw InputError("problem '" + name + "': checker box needs boxes, but " + body +
-                         " is not a union of boxes; use fcl or ccd_gjk");
-      return std::make_unique<BoxChecker>(s, options);
-    }
-  }
-  throw InputError("problem '" + name + "': unknown checker kind");
+std::unique_ptr<Checker> Problem::make_checker(std::string_view checker, const CheckerOptions& options) const {
+  if (hypercube) return nncd::make_checker(checker, *hypercube, options, name);
+  return nncd::make_checker(checker, scene_of(*this), options, name);
 }
+
+std::string Problem::default_checker() const { return hypercube ? "hypercube" : "fcl"; }
 
 void Problem::write_obj(std::ostream& out) const {
   out << "# nncd problem " << name << ", space " << space << ", m = " << triangle_count() << "\n";
@@ -109,28 +78,6 @@ void Problem::write_obj(std::ostream& out) const {
     out << " x [" << format_number(s.bounds.min().z()) << ", " << format_number(s.bounds.max().z()) << "]";
   out << "\n";
   nncd::write_obj(out, meshes);
-}
-
-CheckerKind parse_checker_kind(const std::string& text) {
-  std::string lower = text;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (CheckerKind kind : {CheckerKind::kFcl, CheckerKind::kCcdGjk, CheckerKind::kCcdMpr, CheckerKind::kBox})
-    if (lower == checker_kind_name(kind)) return kind;
-  throw InputError("unknown checker '" + text + "'; accepted: fcl, ccd_gjk, ccd_mpr, box");
-}
-
-std::string checker_kind_name(CheckerKind kind) {
-  switch (kind) {
-    case CheckerKind::kFcl:
-      return "fcl";
-    case CheckerKind::kCcdGjk:
-      return "ccd_gjk";
-    case CheckerKind::kCcdMpr:
-      return "ccd_mpr";
-    case CheckerKind::kBox:
-      return "box";
-  }
-  return "unknown";
 }
 
 }  // namespace nncd

@@ -263,4 +263,21 @@ std::string scenario_help() {
   return out;
 }
 
+std::vector<ComponentInfo> scenario_infos() {
+  std::vector<ComponentInfo> out;
+  for (const Entry& e : entries()) {
+    ComponentInfo info{std::string(e.name), std::string(e.summary), {"scenario"}, {}};
+    for (const Key& k : e.keys) {
+      OptionSpec o;
+      o.key = k.name;
+      o.type = k.kind == Kind::kReal ? OptionSpec::Type::kReal : OptionSpec::Type::kInt;
+      o.summary = "accepted: " + k.accepted;
+      o.default_value = k.fallback;
+      info.options.push_back(std::move(o));
+    }
+    out.push_back(std::move(info));
+  }
+  return out;
+}
+
 }  // namespace nncd
