@@ -71,6 +71,7 @@
 #include "cli.hpp"
 #include "nncd/core/error.hpp"
 #include "nncd/io/ompl_benchmark_log.hpp"
+#include "nncd/profile/record.hpp"
 
 namespace nncd::cli {
 namespace {
@@ -505,10 +506,10 @@ Json gbench_run(const Json& line, std::size_t family, std::size_t instance, std:
   for (const auto& [key, value] : result.items()) {
     if (key == "time_s" && value.is_object()) {
       for (const auto& [k, t] : value.items())
-        if (t.is_number() && k != "total") run[k + "_s"] = t;
+        if (t.is_number() && k != "total") run[bench_counter_name(RecordField::Group::kTime, k)] = t;
     } else if (key == "counts" && value.is_object()) {
       for (const auto& [k, c] : value.items())
-        if (c.is_number()) run["n_" + k] = c;
+        if (c.is_number()) run[bench_counter_name(RecordField::Group::kCount, k)] = c;
     } else if (value.is_boolean()) {
       run[key] = value.get<bool>() ? 1 : 0;
     } else if (value.is_number()) {

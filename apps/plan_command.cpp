@@ -14,6 +14,7 @@
 #include "nncd/core/format.hpp"
 #include "nncd/nn/factory.hpp"
 #include "nncd/planner/registry.hpp"
+#include "nncd/profile/record.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
 #include "nncd/profile/timed_motion.hpp"
@@ -87,41 +88,6 @@ struct PlanArgs {
   double eta = 1.0, time_limit = 0.0, range = 0.0;
   std::uint64_t seed = 1;
 };
-
-nlohmann::ordered_json profile_json(const Profile& p, const PlannerResult& result) {
-  nlohmann::ordered_json time, counts;
-  time["nn"] = p.time(Primitive::kNearest);
-  time["knn"] = p.time(Primitive::kKNearest);
-  time["rnn"] = p.time(Primitive::kRNearest);
-  time["cd"] = p.time(Primitive::kCd);
-  time["lp"] = p.time(Primitive::kLp);
-  time["cd_in_lp"] = p.time(Primitive::kCdInLp);
-  time["graph"] = p.time(Primitive::kGraph);
-  time["other"] = p.other_seconds();
-  time["total"] = p.total_seconds;
-  counts["nn"] = p.count(Primitive::kNearest);
-  counts["knn"] = p.count(Primitive::kKNearest);
-  counts["rnn"] = p.count(Primitive::kRNearest);
-  counts["cd"] = p.count(Primitive::kCd);
-  counts["lp"] = p.count(Primitive::kLp);
-  counts["lp_a"] = p.lp_a;
-  counts["lp_b"] = p.lp_b;
-  counts["cd_in_lp"] = p.count(Primitive::kCdInLp);
-  counts["dist_evals"] = p.dist_evals;
-  nlohmann::ordered_json out;
-  out["time_s"] = time;
-  out["counts"] = counts;
-  out["chi"] = p.chi();
-  out["clock_overhead_ns"] = p.clock_overhead_ns;
-  if (!p.timing_notes.empty()) {
-    std::string notes = p.timing_notes;
-    while (!notes.empty() && notes.back() == '\n') notes.pop_back();
-    out["timing_notes"] = notes;
-  }
-  if (result.radius > 0.0) out["radius"] = result.radius;
-  if (result.k > 0) out["k"] = result.k;
-  return out;
-}
 
 int run_plan(const PlanArgs& args, std::ostream& out) {
   const PlannerEntry* planner = planners().find(args.planner);
@@ -216,7 +182,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;
     json["margin"] = checker_options.margin;
-    json.update(profile_json(profiler.profile(), result));
+    json["stack"] = "nncd";
+    write_profile(profiler.profile(), json);
+    if (result.radius > 0.0) json["radius"] = result.radius;
+    if (result.k > 0) json["k"] = result.k;
     out << json.dump() << '\n';
     return 0;
   });

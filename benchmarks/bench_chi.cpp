@@ -89,6 +89,7 @@
 #include "bench_problems.hpp"
 #include "nncd/nn/factory.hpp"
 #include "nncd/planner/registry.hpp"
+#include "nncd/profile/record.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_index.hpp"
 #include "nncd/profile/timed_motion.hpp"
@@ -172,24 +173,10 @@ std::size_t batch_vertex_count(ChiWorkload& w, std::size_t n) {
 void report(benchmark::State& state, const peers::RunOutcome& out) {
   const Profile& p = out.profile;
   auto& c = state.counters;
-  c["nn_s"] = p.nn_seconds();
-  c["cd_s"] = p.cd_seconds();
-  c["lp_s"] = p.time(Primitive::kLp);
-  c["graph_s"] = p.time(Primitive::kGraph);
-  c["other_s"] = p.other_seconds();
-  c["chi"] = p.chi();
+  write_bench_counters(p, c);  // the run record's fields (profile/record.hpp): nn_total_s is T_NN
   c["solved"] = out.solved;
   c["cost"] = out.solved ? out.cost : 0.0;  // not infinity: JSON has no inf
   c["vertices"] = static_cast<double>(out.vertices);
-  c["n_nn"] = static_cast<double>(p.count(Primitive::kNearest));
-  c["n_knn"] = static_cast<double>(p.count(Primitive::kKNearest));
-  c["n_rnn"] = static_cast<double>(p.count(Primitive::kRNearest));
-  c["n_cd"] = static_cast<double>(p.count(Primitive::kCd));
-  c["n_lp"] = static_cast<double>(p.count(Primitive::kLp));
-  c["n_lp_a"] = static_cast<double>(p.lp_a);
-  c["n_lp_b"] = static_cast<double>(p.lp_b);
-  c["n_cd_in_lp"] = static_cast<double>(p.count(Primitive::kCdInLp));
-  c["dist_evals"] = static_cast<double>(p.dist_evals);
 }
 
 PlannerOptions nncd_options(std::size_t n) {

@@ -71,8 +71,10 @@ target_link_libraries(nncd_planner INTERFACE nncd_nn nncd_local nncd_volume nncd
 nncd_target_defaults(nncd_planner)
 
 # nncd::profile: the profiler, and the timed index, checker and local planner.
-add_library(nncd_profile STATIC src/profile/profiler.cpp)
-target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision)
+# The run record is written with nlohmann/json, the one JSON library.
+find_package(nlohmann_json 3 REQUIRED)
+add_library(nncd_profile STATIC src/profile/profiler.cpp src/profile/record.cpp)
+target_link_libraries(nncd_profile PUBLIC nncd_nn nncd_local nncd_collision nlohmann_json::nlohmann_json)
 nncd_target_defaults(nncd_profile)
 
 # nncd::ompl: nncd's NN backends, profiler and collision checkers inside

@@ -55,7 +55,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <cstdio>
 #include <memory>
 #include <string>
 #include <utility>
@@ -77,6 +76,7 @@
 
 #include "nncd/ompl/nearest_neighbors.hpp"
 #include "nncd/profile/profiler.hpp"
+#include "nncd/profile/record.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_motion.hpp"
 
@@ -457,59 +457,18 @@ struct OmplProfile {
 
   double chi() const { return profile.chi(); }
 
-  /// One JSON object with `nncd plan`'s profile keys (time_s, counts, chi,
-  /// clock_overhead_ns, timing_notes) and the run's.
+  /// One JSON object with `nncd plan`'s record keys (profile/record.hpp:
+  /// time_s, counts, chi, clock_overhead_ns, timing_notes) and the run's.
   std::string to_json() const {
-    const Profile& p = profile;
-    std::string out = "{\"planner\":" + quoted(planner) + ",\"status\":" + quoted(status.asString()) +
-                      ",\"solved\":" + (solved ? "true" : "false") + ",\"cost\":" + (solved ? num(cost) : "null") +
-                      ",\"vertices\":" + std::to_string(vertices) + ",\"time_s\":{";
-    const std::pair<const char*, double> times[] = {{"nn", p.time(Primitive::kNearest)},
-                                                    {"knn", p.time(Primitive::kKNearest)},
-                                                    {"rnn", p.time(Primitive::kRNearest)},
-                                                    {"cd", p.time(Primitive::kCd)},
-                                                    {"lp", p.time(Primitive::kLp)},
-                                                    {"cd_in_lp", p.time(Primitive::kCdInLp)},
-                                                    {"graph", p.time(Primitive::kGraph)},
-                                                    {"other", p.other_seconds()},
-                                                    {"total", p.total_seconds}};
-    for (const auto& [key, value] : times) out += quoted(key) + ":" + num(value) + ",";
-    out.back() = '}';
-    out += ",\"counts\":{";
-    const std::pair<const char*, std::uint64_t> counts[] = {{"nn", p.count(Primitive::kNearest)},
-                                                            {"knn", p.count(Primitive::kKNearest)},
-                                                            {"rnn", p.count(Primitive::kRNearest)},
-                                                            {"cd", p.count(Primitive::kCd)},
-                                                            {"lp", p.count(Primitive::kLp)},
-                                                            {"lp_a", p.lp_a},
-                                                            {"lp_b", p.lp_b},
-                                                            {"cd_in_lp", p.count(Primitive::kCdInLp)},
-                                                            {"dist_evals", p.dist_evals}};
-    for (const auto& [key, value] : counts) out += quoted(key) + ":" + std::to_string(value) + ",";
-    out.back() = '}';
-    out += ",\"chi\":" + num(p.chi()) + ",\"clock_overhead_ns\":" + num(p.clock_overhead_ns);
-    std::string notes = p.timing_notes;
-    while (!notes.empty() && notes.back() == '\n') notes.pop_back();
-    if (!notes.empty()) out += ",\"timing_notes\":" + quoted(notes);
-    return out + "}";
-  }
-
- private:
-  static std::string num(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
-    return buf;
-  }
-  static std::string quoted(const std::string& s) {
-    std::string out = "\"";
-    for (const char c : s) {
-      if (c == '"' || c == '\\') out += '\\';
-      if (c == '\n')
-        out += "\\n";
-      else
-        out += c;
-    }
-    return out + "\"";
+    nlohmann::ordered_json json;
+    json["planner"] = planner;
+    json["status"] = status.asString();
+    json["solved"] = solved;
+    json["cost"] = solved ? nlohmann::ordered_json(cost) : nlohmann::ordered_json(nullptr);
+    json["vertices"] = vertices;
+    json["stack"] = "ompl";
+    write_profile(profile, json);
+    return json.dump();
   }
 };
 
