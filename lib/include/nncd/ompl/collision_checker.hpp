@@ -77,7 +77,9 @@
 
 #include "nncd/collision/checker.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/ompl/problem.hpp"
 #include "nncd/ompl/space.hpp"
+#include "nncd/ompl/state_reader.hpp"
 #include "nncd/scenario/problem.hpp"
 #include "nncd/space/spec.hpp"
 
@@ -88,141 +90,6 @@ struct OmplCollisionOptions {
   std::string kind;        // a checker name (collision/checker_registry.hpp); empty: the problem's default
   CheckerOptions checker;  // margin, bounding volume, clearance field
 };
-
-namespace detail {
-
-// Reads an OMPL state's values in OMPL's value order into a double array,
-// by the parts found once at construction (a path of component indices to
-// each RealVector, SO2 or SO3 part): no virtual call, no allocation.
-class OmplStateReader {
- public:
-  explicit OmplStateReader(const ompl::base::StateSpace& space) { collect(space); }
-
-  /// The first part that holds values nncd cannot read (its OMPL name);
-  /// empty when every part is readable.
-  const std::string& unsupported() const { return unsupported_; }
-  /// One letter per value: 'R' a real coordinate, 'A' an SO(2) angle, 'Q' a
-  /// quaternion component.
-  const std::string& value_kinds() const { return kinds_; }
-  int size() const { return static_cast<int>(kinds_.size()); }
-
-  /// The parts, e.g. "R3 x SO3 x R3 x SO3".
-  std::string describe() const {
-    std::string out;
-    for (const Part& p : parts_) {
-      if (!out.empty()) out += " x ";
-      out += p.kind == Kind::kReal ? std::string("R") + std::to_string(p.values) : p.kind == Kind::kSO2 ? "SO2" : "SO3";
-    }
-    if (!unsupported_.empty()) {
-      if (!out.empty()) out += " x ";
-      out += "'";
-      out += unsupported_;
-      out += "' (not readable)";
-    }
-    return out.empty() ? "no values" : out;
-  }
-
-  void read(const ompl::base::State* state, double* out) const {
-    namespace ob = ompl::base;
-    for (const Part& p : parts_) {
-      const ob::State* s = state;
-      for (std::uint32_t i = p.path_begin; i < p.path_end; ++i) s = s->as<ob::CompoundState>()->components[path_[i]];
-      switch (p.kind) {
-        case Kind::kReal: {
-          const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-          for (unsigned k = 0; k < p.values; ++k) *out++ = v[k];
-          break;
-        }
-        case Kind::kSO2:
-          *out++ = s->as<ob::SO2StateSpace::StateType>()->value;
-          break;
-        case Kind::kSO3: {
-          const auto* q = s->as<ob::SO3StateSpace::StateType>();
-          out[0] = q->x;
-          out[1] = q->y;
-          out[2] = q->z;
-          out[3] = q->w;
-          out += 4;
-          break;
-        }
-      }
-    }
-  }
-
- private:
-  enum class Kind { kReal, kSO2, kSO3 };
-  struct Part {
-    Kind kind;
-    unsigned values;
-    std::uint32_t path_begin, path_end;  // into path_
-  };
-
-  void collect(const ompl::base::StateSpace& space) {
-    namespace ob = ompl::base;
-    if (const auto* r = dynamic_cast<const ob::RealVectorStateSpace*>(&space)) {
-      add(Kind::kReal, r->getDimension(), 'R');
-    } else if (dynamic_cast<const ob::SO2StateSpace*>(&space) != nullptr) {
-      add(Kind::kSO2, 1, 'A');
-    } else if (dynamic_cast<const ob::SO3StateSpace*>(&space) != nullptr) {
-      add(Kind::kSO3, 4, 'Q');
-    } else if (const auto* c = dynamic_cast<const ob::CompoundStateSpace*>(&space)) {
-      for (unsigned i = 0; i < c->getSubspaceCount() && unsupported_.empty(); ++i) {
-        stack_.push_back(i);
-        collect(*c->getSubspace(i));
-        stack_.pop_back();
-      }
-    } else if (unsupported_.empty()) {
-      unsupported_ = space.getName();
-    }
-  }
-
-  void add(Kind kind, unsigned values, char letter) {
-    const auto begin = static_cast<std::uint32_t>(path_.size());
-    path_.insert(path_.end(), stack_.begin(), stack_.end());
-    parts_.push_back(Part{kind, values, begin, static_cast<std::uint32_t>(path_.size())});
-    kinds_.append(values, letter);
-  }
-
-  std::vector<Part> parts_;
-  std::vector<unsigned> path_;
-  std::vector<unsigned> stack_;  // during collect()
-  std::string kinds_;
-  std::string unsupported_;
-};
-
-// The value kinds of the problem's state layout, and its description.
-inline std::pair<std::string, std::string> problem_layout(const Problem& problem) {
-  if (problem.hypercube) {
-    const int d = problem.hypercube->dimension;
-    return {std::string(static_cast<std::size_t>(d), 'R'),
-            std::string("R") + std::to_string(d) + " (the point's coordinates)"};
-  }
-  if (!problem.scene) throw InputError("problem '" + problem.name + "' has no geometry");
-  const Scene& scene = *problem.scene;
-  const bool planar = scene.pose == PoseKind::kPlanar;
-  const int k = scene.robot_count();
-  std::string kinds, parts;
-  for (int i = 0; i < k; ++i) {
-    kinds += planar ? "RRA" : "RRRQQQQ";
-    parts += std::string(i > 0 ? " x " : "") + (planar ? "R2 x SO2" : "R3 x SO3");
-  }
-  const std::string robots = std::to_string(k) + (planar ? " SE(2) robot" : " SE(3) robot") + (k == 1 ? "" : "s");
-  return {kinds, robots + ", " + (planar ? "x,y,theta" : "x,y,z,qx,qy,qz,qw") + (k == 1 ? "" : " each") + ": " + parts};
-}
-
-// InputError unless `reader` (of `space`) reads exactly the problem's layout.
-inline void check_layout(const OmplStateReader& reader, const ompl::base::StateSpace& space, const Problem& problem) {
-  const auto [kinds, expected] = problem_layout(problem);
-  if (reader.unsupported().empty() && reader.value_kinds() == kinds) return;
-  const std::optional<SpaceSpec> spec = nncd_spec_of(space);
-  const std::string found = reader.describe();
-  const std::string name = spec ? spec->to_string() : "";
-  throw InputError("nncd: the OMPL state space does not match problem '" + problem.name + "': expected " +
-                   problem.space + " (" + expected + "), got " +
-                   (name.empty() || name == found ? found : name + " (" + found + ")"));
-}
-
-}  // namespace detail
 
 /// isValid(state) = the OMPL space's bounds, then an nncd Checker (see the header).
 class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker {
@@ -394,45 +261,6 @@ inline std::shared_ptr<OmplSceneValidityChecker> use_nncd_collision_checker(cons
   si->setMotionValidator(std::make_shared<OmplSceneMotionValidator>(si));
   if (was_setup) si->setup();
   return validity;
-}
-
-/// The problem's C-space as OMPL.app builds it: SE3StateSpace / SE2StateSpace
-/// for one robot, a CompoundStateSpace of k of them (weight 1 each) for k,
-/// RealVectorStateSpace(d) for the hypercube; OMPL's default weights, every
-/// translation bounded by the problem's box (Problem::lower, upper).
-inline ompl::base::StateSpacePtr make_ompl_problem_space(const Problem& problem) {
-  namespace ob = ompl::base;
-  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(problem.lower.size()));
-  bounds.low = problem.lower;
-  bounds.high = problem.upper;
-  const auto bound = [&](const auto& self, ob::StateSpace& s) -> void {
-    if (auto* r = dynamic_cast<ob::RealVectorStateSpace*>(&s)) {
-      if (r->getDimension() != bounds.low.size())
-        throw InputError("problem '" + problem.name + "': its box has " + std::to_string(bounds.low.size()) +
-                         " axes, its space " + problem.space + " a translation of " +
-                         std::to_string(r->getDimension()));
-      r->setBounds(bounds);
-    } else if (auto* c = dynamic_cast<ob::CompoundStateSpace*>(&s)) {
-      for (unsigned i = 0; i < c->getSubspaceCount(); ++i) self(self, *c->getSubspace(i));
-    }
-  };
-  bound(bound, *space);
-  return space;
-}
-
-/// A ProblemDefinition on `si` with the problem's start and goal states.
-inline ompl::base::ProblemDefinitionPtr make_ompl_problem_definition(const ompl::base::SpaceInformationPtr& si,
-                                                                     const Problem& problem) {
-  namespace ob = ompl::base;
-  const ob::StateSpace& space = *si->getStateSpace();
-  detail::check_layout(detail::OmplStateReader(space), space, problem);
-  ob::ScopedState<> start(si), goal(si);
-  copy_to_ompl(space, problem.start.data(), start.get());
-  copy_to_ompl(space, problem.goal.data(), goal.get());
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->setStartAndGoalStates(start, goal);
-  return pdef;
 }
 
 }  // namespace nncd
