@@ -9,7 +9,7 @@ add_executable(bench bench_main.cpp bench_space.cpp bench_nn.cpp nn_backends.cpp
                      bench_chi.cpp)
 target_include_directories(bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench PRIVATE nncd::volume nncd::nn_factory nncd::scenario nncd::local nncd::planner nncd::profile
-                      fcl benchmark::benchmark
+                      nncd_peers fcl benchmark::benchmark
                       nncd_ompl_imported)
 target_compile_definitions(bench PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 nncd_target_defaults(bench)

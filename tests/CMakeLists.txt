@@ -55,8 +55,7 @@ foreach(backend kd_tree gnat random_grid cgal_kd)
 endforeach()
 
 nncd_test(test_fcl_checker test_fcl_checker.cpp alloc_counter.cpp)
-target_include_directories(test_fcl_checker PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
-target_link_libraries(test_fcl_checker PRIVATE nncd::collision fcl)
+target_link_libraries(test_fcl_checker PRIVATE nncd::collision nncd_peers)
 
 nncd_test(test_local test_local.cpp)
 target_link_libraries(test_local PRIVATE nncd::local)
@@ -65,8 +64,7 @@ nncd_test(test_collision test_collision.cpp alloc_counter.cpp)
 target_link_libraries(test_collision PRIVATE nncd::collision)
 
 nncd_test(test_io test_io.cpp test_omplapp.cpp test_ompl_benchmark_log.cpp)
-target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)  # the OMPL.app-style FCL peer
-target_link_libraries(test_io PRIVATE nncd::io nncd::scenario fcl)
+target_link_libraries(test_io PRIVATE nncd::io nncd::scenario nncd_peers)
 target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 nncd_test(test_scenario test_scenario.cpp)
@@ -89,8 +87,7 @@ if(TARGET nncd::ompl)
   target_link_libraries(test_ompl PRIVATE nncd::ompl)
   # nncd's checker in OMPL against FCL as OMPL.app calls it (the peer header).
   nncd_test(test_ompl_collision test_ompl_collision.cpp alloc_counter.cpp)
-  target_include_directories(test_ompl_collision PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
-  target_link_libraries(test_ompl_collision PRIVATE nncd::ompl fcl)
+  target_link_libraries(test_ompl_collision PRIVATE nncd::ompl nncd_peers)
   target_compile_definitions(test_ompl_collision PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 endif()
 
