@@ -37,6 +37,10 @@ set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSI
 add_test(NAME data.mesh_problems_regenerate
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/make_mesh_problems.py --check)
 
+# The README's component tables are what the registry says (nncd list --json).
+add_test(NAME readme.components COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/readme_components.py
+                                        --nncd $<TARGET_FILE:nncd> --check)
+
 # The layers: every #include of lib/ within what its area's target links
 # (lib/CMakeLists.txt writes the link lists to nncd_layers.txt).
 add_test(NAME layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_layers.py

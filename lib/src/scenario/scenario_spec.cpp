@@ -97,7 +97,8 @@ const std::vector<Entry>& entries() {
     const CubiclesParams c;
     return std::vector<Entry>{
         {"hypercube",
-         "point robot in [0,1]^d from (0,...,0) to (1,...,1) around a centred cube obstacle of measure mu (R<d>)",
+         "point robot in [0,1]^d from (0,...,0) to (1,...,1) around a centred cube obstacle of measure mu (R<d>); "
+         "CD is O(d)",
          {{"d", Kind::kInt, int_range(1, HypercubeParams::kMaxDimension), std::to_string(h.d)},
           {"mu", Kind::kReal, "[0, 1)", format_number(h.mu)}},
          [](const Values& v) {
@@ -119,7 +120,8 @@ const std::vector<Entry>& entries() {
            return make_grid3d(q);
          }},
         {"random_polygons",
-         "planar robots (SE2^k) swapping places on a ring among random convex polygons added one by one",
+         "planar robots (SE2^k) swapping places on a ring among random convex polygons added one by one "
+         "(polygons=j is a prefix of polygons=j+1)",
          {{"polygons", Kind::kInt, int_range(0, RandomPolygonsParams::kMaxPolygons), std::to_string(p.polygons)},
           {"robots", Kind::kInt, int_range(1, RandomPolygonsParams::kMaxRobots), std::to_string(p.robots)},
           {"seed", Kind::kSeed, "0..2^64-1", std::to_string(p.seed)}},
