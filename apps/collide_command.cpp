@@ -25,7 +25,7 @@ int run_collide(const CollideArgs& args, std::ostream& out) {
   options.margin = args.margin;
   options.bv = parse_bv_kind(args.bv);
   const std::unique_ptr<Checker> checker = problem.make_checker(args.checker, options);
-  const StateStore poses = read_states_csv_file(args.poses, parse_space_spec(problem.space).atoms());
+  const StateStore poses = read_states_csv_file(args.poses, parse_space_spec(problem.space()).atoms());
   std::string lines;
   lines.reserve(2 * poses.size());
   for (Id i = 0; i < poses.size(); ++i) lines += checker->valid(poses[i]) ? "1\n" : "0\n";

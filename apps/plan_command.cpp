@@ -169,7 +169,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     nlohmann::ordered_json json;
     json["planner"] = args.planner;
     json["scenario"] = problem.name;
-    json["dimension"] = dimension_of(parse_space_spec(problem.space).atoms());
+    json["dimension"] = dimension_of(parse_space_spec(problem.space()).atoms());
     json["n"] = options.samples;
     if (tree) json["iterations"] = options.iterations;
     json["solved"] = result.solved;

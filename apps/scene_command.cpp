@@ -35,8 +35,8 @@ int run_scene(const SceneArgs& args, std::ostream& out) {
   }
   nlohmann::ordered_json summary;
   summary["name"] = problem.name;
-  summary["space"] = problem.space;
-  summary["dimension"] = dimension_of(parse_space_spec(problem.space).atoms());
+  summary["space"] = problem.space();
+  summary["dimension"] = dimension_of(parse_space_spec(problem.space()).atoms());
   summary["robots"] = problem.hypercube ? 1 : problem.scene->robot_count();
   summary["m"] = problem.triangle_count();
   summary["lower"] = problem.lower;

@@ -31,7 +31,7 @@ std::vector<Case>& cases() {
          {"hypercube:d=3,mu=0.3", "grid3d:cells=2", "random_polygons:polygons=3,robots=2", "cubicles:robots=1"}) {
       Case c;
       c.problem = nncd::make_scenario(spec);
-      c.atoms = nncd::parse_space_spec(c.problem.space).atoms();
+      c.atoms = nncd::parse_space_spec(c.problem.space()).atoms();
       c.fcl = c.problem.make_checker();
       if (c.problem.scene) {
         c.peer = std::make_unique<nncd::peers::OmplAppFclChecker>(*c.problem.scene);

@@ -292,7 +292,7 @@ Eigen::Quaterniond about(const Vec3& axis, double angle) { return Eigen::Quatern
 TEST_F(OmplAppProblem, WallHole) {
   const Problem p = load_omplapp_problem(kProblems + "wall_hole.cfg");
   EXPECT_EQ(p.name, kProblems + "wall_hole.cfg");
-  EXPECT_EQ(p.space, "SE3");
+  EXPECT_EQ(p.space(), "SE3");
   ASSERT_TRUE(p.scene);
   EXPECT_EQ(p.scene->pose, PoseKind::kSpatial);
   ASSERT_EQ(p.scene->robot_count(), 1);
@@ -323,7 +323,7 @@ TEST_F(OmplAppProblem, WallHole) {
 
 TEST_F(OmplAppProblem, LSlotInfersItsBounds) {
   const Problem p = load_omplapp_problem(kProblems + "l_slot.cfg");
-  EXPECT_EQ(p.space, "SE3");
+  EXPECT_EQ(p.space(), "SE3");
   // No volume: the world's vertex box x [-0.25, 0.25], y [-5, 5], z [-2, 2],
   // grown to hold start (-3, 0, 0) and goal (3, 0, 0).
   expect_near(p.lower, {-3, -5, -2}, 1e-6);
@@ -352,7 +352,7 @@ TEST_F(OmplAppProblem, LSlotInfersItsBounds) {
 
 TEST_F(OmplAppProblem, MazePlanar) {
   const Problem p = load_omplapp_problem(kProblems + "maze_planar.cfg");
-  EXPECT_EQ(p.space, "SE2");
+  EXPECT_EQ(p.space(), "SE2");
   EXPECT_EQ(p.scene->pose, PoseKind::kPlanar);
   EXPECT_EQ(p.state_size(), 3);
   expect_near(p.lower, {0, 0});

@@ -77,7 +77,7 @@ bool same_geometry(const Geometry& a, const Geometry& b) {
 }
 
 bool same_problem(const Problem& a, const Problem& b) {
-  if (a.name != b.name || a.space != b.space || a.start != b.start || a.goal != b.goal || a.lower != b.lower ||
+  if (a.name != b.name || a.space() != b.space() || a.start != b.start || a.goal != b.goal || a.lower != b.lower ||
       a.upper != b.upper)
     return false;
   if (a.hypercube.has_value() != b.hypercube.has_value() || a.scene.has_value() != b.scene.has_value()) return false;
@@ -135,7 +135,7 @@ TEST(Hypercube, MeasureAndDimension) {
                   {"goal", p.goal, true},
                   {"centre", centre, false},
                   {"just outside along the diagonal", outside, true}});
-  EXPECT_EQ(p.space, "R8");
+  EXPECT_EQ(p.space(), "R8");
   EXPECT_EQ(p.state_size(), 8);
   EXPECT_EQ(p.triangle_count(), 16u);  // 2d facets
   EXPECT_EQ(p.lower, State(8, 0.0));
@@ -225,7 +225,7 @@ TEST(Cubicles, EveryRobotCountIsFree) {
   for (int l = 1; l <= CubiclesParams::kMaxRobots; ++l) {
     const Problem p = make_cubicles({l});
     EXPECT_EQ(p.state_size(), 7 * l);
-    EXPECT_EQ(p.space, l == 1 ? "SE3" : "SE3^" + std::to_string(l));
+    EXPECT_EQ(p.space(), l == 1 ? "SE3" : "SE3^" + std::to_string(l));
     expect_answers(p, kRigidKinds, {{"start", p.start, true}, {"goal", p.goal, true}});
   }
 }
@@ -331,7 +331,7 @@ TEST(ScenarioSpec, CanonicalNamesRoundTrip) {
     const Problem p = make_scenario(spec);
     const Problem q = make_scenario(p.name);
     EXPECT_TRUE(same_problem(p, q)) << spec << " -> " << p.name;
-    EXPECT_NO_THROW(parse_space_spec(p.space)) << p.space;
+    EXPECT_NO_THROW(parse_space_spec(p.space())) << p.space();
   }
 }
 
@@ -498,7 +498,6 @@ TEST(Scenarios, ProblemLayout) {
     EXPECT_EQ(p.goal.size(), static_cast<std::size_t>(p.state_size())) << spec;
     ASSERT_EQ(p.lower.size(), p.upper.size()) << spec;
     if (p.scene) {
-      EXPECT_EQ(p.space, p.scene->space_spec()) << spec;
       EXPECT_EQ(p.lower.size(), p.scene->pose == PoseKind::kPlanar ? 2u : 3u) << spec;
       for (std::size_t i = 0; i < p.lower.size(); ++i) {
         EXPECT_EQ(p.lower[i], p.scene->bounds.min()[static_cast<int>(i)]) << spec;

@@ -127,7 +127,6 @@ Problem make_cubicles(const CubiclesParams& params) {
     problem.start.insert(problem.start.end(), {o.x() + 1.2, o.y() + 4.0, 1.0, 0.0, 0.0, 0.0, 1.0});
     problem.goal.insert(problem.goal.end(), {o.x() + 8.8, o.y() + 4.0, 1.0, 0.0, 0.0, 1.0, 0.0});
   }
-  problem.space = scene.space_spec();
   problem.lower = {scene.bounds.min().x(), scene.bounds.min().y(), scene.bounds.min().z()};
   problem.upper = {scene.bounds.max().x(), scene.bounds.max().y(), scene.bounds.max().z()};
   detail::require_clear(scene, problem.start, "cubicles: start", 0.1);

@@ -65,7 +65,6 @@ Problem make_grid3d(const Grid3dParams& params) {
   Problem problem;
   problem.name = "grid3d:cells=" + std::to_string(n) + ",jitter=" + format_number(params.jitter) +
                  ",seed=" + std::to_string(params.seed);
-  problem.space = scene.space_spec();
   problem.lower = {0.0, 0.0, 0.0};
   problem.upper = {double(n), double(n), double(n)};
   problem.start = join(pose(0.0), pose(n));

@@ -33,7 +33,6 @@ Problem make_hypercube(const HypercubeParams& params) {
 
   Problem problem;
   problem.name = "hypercube:d=" + std::to_string(params.d) + ",mu=" + format_number(params.mu);
-  problem.space = std::string("R").append(std::to_string(params.d));  // not "R" + ...: GCC 12 -Wrestrict false positive
   problem.lower.assign(params.d, 0.0);
   problem.upper.assign(params.d, 1.0);
   problem.start.assign(params.d, 0.0);

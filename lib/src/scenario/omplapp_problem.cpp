@@ -75,7 +75,6 @@ Problem make_omplapp_problem(const OmplAppConfig& config, const std::string& bas
 
   Problem problem;
   problem.name = config.source;
-  problem.space = scene.space_spec();
   for (int i = 0; i < dim; ++i) {
     problem.lower.push_back(bounds.min()[i]);
     problem.upper.push_back(bounds.max()[i]);

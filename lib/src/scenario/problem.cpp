@@ -33,6 +33,11 @@ int Problem::state_size() const {
   return scene ? scene->state_size() : 0;
 }
 
+std::string Problem::space() const {
+  if (hypercube) return std::string("R").append(std::to_string(hypercube->dimension));  // not "R" + ...: GCC -Wrestrict
+  return scene_of(*this).space_spec();
+}
+
 std::unique_ptr<Checker> Problem::make_checker(std::string_view checker, const CheckerOptions& options) const {
   if (hypercube) return nncd::make_checker(checker, *hypercube, options, name);
   return nncd::make_checker(checker, scene_of(*this), options, name);
@@ -41,7 +46,7 @@ std::unique_ptr<Checker> Problem::make_checker(std::string_view checker, const C
 std::string Problem::default_checker() const { return hypercube ? "hypercube" : "fcl"; }
 
 void Problem::write_obj(std::ostream& out) const {
-  out << "# nncd problem " << name << ", space " << space << ", m = " << triangle_count() << "\n";
+  out << "# nncd problem " << name << ", space " << space() << ", m = " << triangle_count() << "\n";
   if (hypercube) {
     const HypercubeWorld& w = *hypercube;
     out << "# hypercube: point robot in [0,1]^" << w.dimension << " from (0,...,0) to (1,...,1); obstacle ";

@@ -237,7 +237,6 @@ Problem make_random_polygons(const RandomPolygonsParams& params) {
   Problem problem;
   problem.name = "random_polygons:polygons=" + std::to_string(params.polygons) +
                  ",robots=" + std::to_string(params.robots) + ",seed=" + std::to_string(params.seed);
-  problem.space = scene.space_spec();
   problem.lower = {0.0, 0.0};
   problem.upper = {kSide, kSide};
   for (int r = 0; r < params.robots; ++r) {

@@ -52,7 +52,7 @@ class TimedValidityChecker final : public ompl::base::StateValidityChecker, publ
 /// problem's box, as nncd's with_problem_space() bounds its typed space.
 inline ompl::base::StateSpacePtr make_problem_ompl_space(const Problem& problem) {
   namespace ob = ompl::base;
-  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space));
+  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space()));
   const auto bounds = [&](std::size_t n) {
     if (problem.lower.size() != n || problem.upper.size() != n)
       throw std::invalid_argument("make_problem_ompl_space: the bounds do not match the space");

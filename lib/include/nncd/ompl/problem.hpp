@@ -25,7 +25,7 @@ namespace nncd {
 /// translation bounded by the problem's box (Problem::lower, upper).
 inline ompl::base::StateSpacePtr make_ompl_problem_space(const Problem& problem) {
   namespace ob = ompl::base;
-  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space));
+  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space()));
   ob::RealVectorBounds bounds(static_cast<unsigned>(problem.lower.size()));
   bounds.low = problem.lower;
   bounds.high = problem.upper;
@@ -33,7 +33,7 @@ inline ompl::base::StateSpacePtr make_ompl_problem_space(const Problem& problem)
     if (auto* r = dynamic_cast<ob::RealVectorStateSpace*>(&s)) {
       if (r->getDimension() != bounds.low.size())
         throw InputError("problem '" + problem.name + "': its box has " + std::to_string(bounds.low.size()) +
-                         " axes, its space " + problem.space + " a translation of " +
+                         " axes, its space " + problem.space() + " a translation of " +
                          std::to_string(r->getDimension()));
       r->setBounds(bounds);
     } else if (auto* c = dynamic_cast<ob::CompoundStateSpace*>(&s)) {

@@ -150,7 +150,7 @@ inline void check_layout(const OmplStateReader& reader, const ompl::base::StateS
   const std::string found = reader.describe();
   const std::string name = spec ? spec->to_string() : "";
   throw InputError("nncd: the OMPL state space does not match problem '" + problem.name + "': expected " +
-                   problem.space + " (" + expected + "), got " +
+                   problem.space() + " (" + expected + "), got " +
                    (name.empty() || name == found ? found : name + " (" + found + ")"));
 }
 

@@ -20,8 +20,6 @@ struct Problem {
   /// Canonical name: the scenario spec with every key explicit
   /// ("hypercube:d=8,mu=0.25"), or the .cfg path.
   std::string name;
-  /// The C-space, in spec syntax ("SE3^2", "R8").
-  std::string space;
   /// Box of the translational coordinates of every robot (for R^d: the
   /// whole box), what the typed space is bounded by.
   std::vector<double> lower, upper;
@@ -34,6 +32,9 @@ struct Problem {
   /// m: triangles of the geometry (the hypercube reports its 2d facets).
   std::size_t triangle_count() const;
   int state_size() const;
+  /// The C-space, in spec syntax ("SE3^2", "R8"), from the world alone:
+  /// R<d> for the hypercube, the scene's SE(2)/SE(3) power (Scene::space_spec).
+  std::string space() const;
 
   /// The named checker of this problem (collision/checker_registry.hpp; empty:
   /// default_checker()). Throws InputError for a checker of another world
