@@ -7,6 +7,7 @@
 #include <tuple>
 #include <utility>
 
+#include "nncd/core/error.hpp"
 #include "nncd/space/compound.hpp"
 #include "nncd/space/euclidean.hpp"
 #include "nncd/space/power.hpp"
@@ -82,8 +83,9 @@ class PerSpace<Fn, TypeList<S...>> {
   std::tuple<Fn<S>...> values_;
 };
 
+/// kAll of with_space() below: every spec, each to its most specific type.
 template <class F>
-decltype(auto) with_space(const SpaceSpec& spec, F&& f) {
+decltype(auto) with_any_space(const SpaceSpec& spec, F&& f) {
   if (spec.components.size() == 1) {
     const SpecComponent& c = spec.components.front();
     const double w = c.weights[0];
@@ -114,6 +116,29 @@ decltype(auto) with_space(const SpaceSpec& spec, F&& f) {
     }
   }
   return f(CompoundSpace(spec.atoms()));
+}
+
+/// Which types a dispatch may call its callable with. kAll: every type of
+/// DispatchedSpaces. kRobots: the three a motion-planning problem plans in,
+/// so that a caller compiling whole planners compiles them three times, not
+/// twelve: R^d (unweighted) as RealVector, and SE(2)^k / SE(3)^k, any k
+/// including 1, as Power<SE2> / Power<SE3> (a power of one copy is the same
+/// space as the copy); any other spec is an InputError.
+enum class SpaceFamily { kAll, kRobots };
+
+template <SpaceFamily Family = SpaceFamily::kAll, class F>
+decltype(auto) with_space(const SpaceSpec& spec, F&& f) {
+  if constexpr (Family == SpaceFamily::kRobots) {
+    if (spec.components.size() == 1) {
+      const SpecComponent& c = spec.components.front();
+      if (c.base == SpecBase::kR && c.copies == 1 && c.weights[0] == 1.0 && !c.l1) return f(RealVector(c.n));
+      if (c.base == SpecBase::kSE2) return f(Power<SE2>(make_se2(c.weights[0], c.weights[1]), c.copies));
+      if (c.base == SpecBase::kSE3) return f(Power<SE3>(make_se3(c.weights[0], c.weights[1]), c.copies));
+    }
+    throw InputError("space " + spec.to_string() + ": a problem plans in R<d>, SE2^k or SE3^k");
+  } else {
+    return with_any_space(spec, std::forward<F>(f));
+  }
 }
 
 }  // namespace nncd
