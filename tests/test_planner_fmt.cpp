@@ -762,7 +762,7 @@ TEST(Fmt, TimeLimitStopsEarly) {
     const PlanRun run = run_planner(planner, problem, options);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(run.cd_calls, options.samples / 10);
-    EXPECT_LT(seconds, 2.0);
+    EXPECT_LT(seconds, 30.0);  // a hang guard (50M samples would take minutes), not a speed claim
   }
   // The expansion itself polls the deadline: a passed one stops it at once.
   const FmtGraph g = graph_of(3, {{0, 2, 1.0}, {2, 1, 1.0}});

@@ -423,8 +423,11 @@ TEST(Prm, TimeLimitStopsSampling) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LT(run.cd_calls, options.samples / 10);
     EXPECT_EQ(run.result.vertices, run.states.size());
-    // Sampling and connecting stop; indexing what was sampled does not.
-    EXPECT_LT(seconds, 2.0);
+    // Sampling and connecting stop (the count above); indexing what was
+    // sampled does not. The clock only guards against a run that ignores the
+    // limit (50M samples would take minutes): a hang guard, not a speed
+    // claim, loose enough for ASan on a loaded machine.
+    EXPECT_LT(seconds, 30.0);
   }
 }
 
