@@ -28,12 +28,16 @@
 //    insert() of a ghost revives it in place.
 //  * stats().dist_evals counts every distance call, building included: reset
 //    the stats after building to count query work alone.
+//
+// The node layout, the metric's rounding allowances, the within() collector
+// and the greedy k-centers are in nn/gnat_detail.hpp.
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 
 #include "nncd/nn/bucket.hpp"
+#include "nncd/nn/gnat_detail.hpp"
 #include "nncd/nn/id_set.hpp"
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/k_best.hpp"
@@ -66,7 +70,7 @@ class Gnat final : public NearestNeighbors {
     // OMPL's normalisation: min_degree <= degree <= max_degree.
     options_.min_degree = std::min(options_.min_degree, options_.degree);
     options_.max_degree = std::max(options_.max_degree, options_.degree);
-    slack_ = metric_slack(space_.atoms());
+    slack_ = gnat_detail::metric_slack(space_.atoms());
     child_dist_.resize(options_.max_degree);
     alive_.resize(options_.max_degree);
     clear();
@@ -164,74 +168,18 @@ class Gnat final : public NearestNeighbors {
   std::size_t ghosts() const { return ghosts_; }
 
  private:
-  static constexpr int kNone = -1;
-  static constexpr int kPivot = -1;  // Location::slot of a pivot
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Rounding allowances of the computed metric (see metric_slack).
-  static constexpr double kRelativeSlack = 1e-12;
-  static constexpr double kSo2Slack = 1e-13;
-  static constexpr double kSo3Slack = 4e-7;
+  using Range = gnat_detail::Range;
+  using Node = gnat_detail::Node;
+  using Location = gnat_detail::Location;
+  using Pending = gnat_detail::Pending;
+  using Within = gnat_detail::Within;
+  static constexpr int kNone = gnat_detail::kNone;
+  static constexpr int kPivot = gnat_detail::kPivot;
+  static constexpr double kInf = gnat_detail::kInf;
 
-  // A range of distances; empty (lo > hi) until widened.
-  struct Range {
-    double lo = kInf, hi = -kInf;
-    void widen(double d) {
-      lo = std::min(lo, d);
-      hi = std::max(hi, d);
-    }
-  };
-  struct Node {
-    Id pivot = 0;
-    bool pivot_live = true;
-    int degree = 0;           // children to make when it splits
-    int first_child = kNone;  // children are contiguous in nodes_
-    int child_count = 0;
-    std::size_t split_at = 0;    // after a split that found < 2 centers, retry at this size
-    Range radius;                // distances from the pivot to the states below
-    std::vector<Id> ids;         // a leaf's bucket, pivot excluded
-    std::vector<double> coords;  // copies of the bucket's states, contiguous
-    std::vector<Range> ranges;   // inner: [i * child_count + j], pivot i to child j
-  };
-  struct Location {
-    int node = kNone;
-    int slot = kPivot;  // index in the node's bucket, or kPivot
-  };
-  struct Pending {
-    double key;       // OMPL's queue order: d - radius.hi, smallest first
-    double distance;  // from the query to the node's pivot
-    int node;
-  };
-  static bool later(const Pending& a, const Pending& b) { return a.key > b.key; }
-
-  // The within() collector: the interface of KBest that search() uses.
-  struct Within {
-    std::vector<Neighbor>& out;
-    double r;
-    void offer(Id id, double d) {
-      if (d <= r) out.push_back({id, d});
-    }
-    double bound() const { return r; }
-  };
-
-  // The computed metric obeys the triangle inequality only up to rounding:
-  // relative for sums and square roots, absolute for angles (SO(2) wraps at
-  // 2 pi; SO(3)'s acos near 1 turns a 1e-16 dot product error into ~5e-8).
-  // A bound takes three distances, so the allowance covers three errors.
-  static double metric_slack(const std::vector<Atom>& atoms) {
-    double slack = 0.0;
-    for (const Atom& a : atoms) {
-      if (a.kind == AtomKind::kSO3) slack += kSo3Slack * a.weight;
-      if (a.kind == AtomKind::kSO2) slack += kSo2Slack * a.weight;
-    }
-    return slack;
-  }
-
-  // True when every state whose distance from a pivot lies in `range` is
-  // surely farther than `bound` from a query at distance d from that pivot.
+  // gnat_detail::excluded() with this space's rounding allowance.
   bool excluded(double d, const Range& range, double bound) const {
-    if (range.lo > range.hi) return true;  // nothing there
-    const double tolerance = slack_ + kRelativeSlack * (d + bound + range.hi);
-    return d - bound > range.hi + tolerance || d + bound < range.lo - tolerance;
+    return gnat_detail::excluded(d, range, bound, slack_);
   }
 
   // --- storage -------------------------------------------------------------
@@ -317,8 +265,9 @@ class Gnat final : public NearestNeighbors {
     coords.swap(nodes_[v].coords);
     const int s = static_cast<int>(ids.size());
     const int k = std::min(nodes_[v].degree, s);
-    choose_centers(coords, s, k);
-    const int c = static_cast<int>(centers_.size());
+    k_centers_.choose(space_, coords, s, k, slack_, rng_, stats_);
+    const std::vector<int>& centers = k_centers_.centers();
+    const int c = static_cast<int>(centers.size());
     if (c < 2) {  // all duplicates (up to rounding): stay a leaf until it doubles
       ids.swap(nodes_[v].ids);
       coords.swap(nodes_[v].coords);
@@ -328,12 +277,12 @@ class Gnat final : public NearestNeighbors {
     const int first = static_cast<int>(nodes_.size());
     center_of_.assign(s, kNone);
     for (int m = 0; m < c; ++m) {
-      center_of_[centers_[m]] = m;
-      new_node(ids[centers_[m]], 0);
+      center_of_[centers[m]] = m;
+      new_node(ids[centers[m]], 0);
     }
     std::vector<Range> ranges(static_cast<std::size_t>(c) * c);
     for (int j = 0; j < s; ++j) {
-      const double* row = dists_.data() + static_cast<std::size_t>(j) * k;
+      const double* row = k_centers_.distances(j);
       int m = center_of_[j];
       if (m == kNone) {
         m = 0;
@@ -357,35 +306,6 @@ class Gnat final : public NearestNeighbors {
     n.ranges = std::move(ranges);
   }
 
-  // Greedy k-centers (OMPL's GreedyKCenters): a random first center, then
-  // each next one the state farthest from the centers so far. Fills
-  // centers_ (indices into the bucket) and dists_ (s x k, row j: distances
-  // from state j to each center). A state within the metric's rounding of
-  // every center is a duplicate, never a new center.
-  void choose_centers(const std::vector<double>& coords, int s, int k) {
-    centers_.clear();
-    dists_.resize(static_cast<std::size_t>(s) * k);
-    min_dist_.assign(s, kInf);
-    centers_.push_back(static_cast<int>(rng_.below(s)));
-    min_dist_[centers_.back()] = -kInf;
-    for (;;) {
-      const int i = static_cast<int>(centers_.size()) - 1;
-      const double* center = coords.data() + static_cast<std::size_t>(centers_[i]) * dim_;
-      int farthest = kNone;
-      double far = slack_;
-      for (int j = 0; j < s; ++j) {
-        const double d = space_.distance(coords.data() + static_cast<std::size_t>(j) * dim_, center);
-        dists_[static_cast<std::size_t>(j) * k + i] = d;
-        min_dist_[j] = std::min(min_dist_[j], d);
-        if (min_dist_[j] > far) far = min_dist_[j], farthest = j;
-      }
-      stats_.dist_evals += s;
-      if (i + 1 == k || farthest == kNone) return;
-      centers_.push_back(farthest);
-      min_dist_[farthest] = -kInf;
-    }
-  }
-
   // --- queries -------------------------------------------------------------
 
   // Best-first search; `found` is a KBest or a Within.
@@ -398,7 +318,7 @@ class Gnat final : public NearestNeighbors {
     if (nodes_[root_].pivot_live) found.offer(nodes_[root_].pivot, d);
     visit(root_, q, found);
     while (!queue_.empty()) {
-      std::pop_heap(queue_.begin(), queue_.end(), later);
+      std::pop_heap(queue_.begin(), queue_.end(), gnat_detail::later);
       const Pending next = queue_.back();
       queue_.pop_back();
       if (!excluded(next.distance, nodes_[next.node].radius, found.bound())) visit(next.node, q, found);
@@ -437,7 +357,7 @@ class Gnat final : public NearestNeighbors {
       const Node& child = nodes_[n.first_child + i];
       if (!alive[i] || excluded(dist[i], child.radius, bound)) continue;
       queue_.push_back({dist[i] - child.radius.hi, dist[i], n.first_child + i});
-      std::push_heap(queue_.begin(), queue_.end(), later);
+      std::push_heap(queue_.begin(), queue_.end(), gnat_detail::later);
     }
   }
 
@@ -454,8 +374,8 @@ class Gnat final : public NearestNeighbors {
   std::size_t rebuild_size_ = 0;
   Rng rng_;
   // Scratch of splits (k-centers) and of queries (single-threaded by contract).
-  std::vector<int> centers_, center_of_;
-  std::vector<double> dists_, min_dist_;
+  gnat_detail::GreedyKCenters k_centers_;
+  std::vector<int> center_of_;
   mutable std::vector<double> child_dist_;
   mutable std::vector<char> alive_;
   mutable std::vector<Pending> queue_;
