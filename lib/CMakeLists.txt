@@ -17,9 +17,10 @@ add_library(nncd_volume STATIC src/volume/ball_volume.cpp src/volume/quadrature.
 target_link_libraries(nncd_volume PUBLIC nncd_space)
 nncd_target_defaults(nncd_volume)
 
-# nncd::nn: NN backends (header-only templates over the space).
-add_library(nncd_nn INTERFACE)
-target_link_libraries(nncd_nn INTERFACE nncd_space)
+# nncd::nn: NN backends, templates over the space in headers, and what of
+# them needs no space type (random_grid's design) compiled once here.
+add_library(nncd_nn STATIC src/nn/random_grid_design.cpp)
+target_link_libraries(nncd_nn PUBLIC nncd_space)
 nncd_target_defaults(nncd_nn)
 
 # nncd::nn_cgal: the CGAL kd-tree backend, apart so that nncd::nn needs no CGAL.
