@@ -17,7 +17,7 @@ target_link_libraries(test_space PRIVATE nncd::space)
 nncd_test(test_volume test_volume.cpp test_radius.cpp)
 target_link_libraries(test_volume PRIVATE nncd::volume)
 
-nncd_test(test_cli test_cli.cpp test_registry.cpp)
+nncd_test(test_cli test_cli.cpp test_registry.cpp test_merge.cpp)
 target_link_libraries(test_cli PRIVATE nncd_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
