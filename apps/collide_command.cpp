@@ -2,6 +2,9 @@
 // 1 valid, 0 in collision (or out of bounds).
 
 #include <CLI/CLI.hpp>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include "cli.hpp"
 #include "nncd/collision/checker_registry.hpp"
@@ -15,16 +18,34 @@ namespace {
 
 struct CollideArgs {
   ProblemArgs problem;
-  std::string poses, checker, bv = "OBBRSS";
-  double margin = 0.0;
+  std::string poses, checker;
+  std::vector<std::string> checker_options;
+  std::optional<std::string> bv, margin;  // shorthands of --checker-option bv=..., margin=...
 };
 
 int run_collide(const CollideArgs& args, std::ostream& out) {
   const Problem problem = args.problem.load();
+  const std::string name = args.checker.empty() ? problem.default_checker() : args.checker;
+  checkers().at(name);  // an unknown name is an error of --checker, not of its options
+  ComponentOptions given = ComponentOptions::parse(args.checker_options, "--checker-option");
+  for (const auto& [key, value] : {std::pair{"bv", args.bv}, std::pair{"margin", args.margin}}) {
+    if (!value) continue;
+    const std::string flag = std::string("--") + key;
+    if (given.has(key)) throw InputError("give " + flag + " or --checker-option " + key + "=..., not both");
+    given.set(key, *value);
+    try {
+      checker_options(name, ComponentOptions().set(key, *value));
+    } catch (const InputError& e) {
+      throw InputError(flag + ": " + e.what());
+    }
+  }
   CheckerOptions options;
-  options.margin = args.margin;
-  options.bv = parse_bv_kind(args.bv);
-  const std::unique_ptr<Checker> checker = problem.make_checker(args.checker, options);
+  try {
+    options = checker_options(name, given);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--checker-option: ") + e.what());
+  }
+  const std::unique_ptr<Checker> checker = problem.make_checker(name, options);
   const StateStore poses = read_states_csv_file(args.poses, parse_space_spec(problem.space()).atoms());
   std::string lines;
   lines.reserve(2 * poses.size());
@@ -43,9 +64,12 @@ void add_collide_command(CLI::App& parent, std::ostream& out, int& exit_code) {
                   "CSV of states in the problem's layout (SE3: x,y,z,qx,qy,qz,qw per robot; SE2: x,y,theta)")
       ->required();
   cmd->add_option("--checker", args->checker,
-                  "collision checker (default: fcl, or hypercube on the hypercube):\n" + checkers().help());
-  cmd->add_option("--bv", args->bv, "FCL bounding volume: OBBRSS (default), OBB, RSS, kIOS, AABB");
-  cmd->add_option("--margin", args->margin, "inflate the robots by this distance")->check(CLI::NonNegativeNumber);
+                  "collision checker (default: " + default_checker(false) + ", or " + default_checker(true) +
+                      " on the hypercube):\n" + checkers().help());
+  cmd->add_option("--checker-option", args->checker_options,
+                  "a checker option as key=value (repeatable; the keys are in --checker's list, and `nncd list`)");
+  cmd->add_option("--bv", args->bv, "the same as --checker-option bv=BV");
+  cmd->add_option("--margin", args->margin, "the same as --checker-option margin=M");
   cmd->callback([args, &out, &exit_code] { exit_code = run_collide(*args, out); });
 }
 

@@ -17,7 +17,7 @@ namespace nncd::cli {
 namespace {
 
 struct NnArgs {
-  std::string space, backend = "kd_tree", data, queries, format = "csv";
+  std::string space, backend = default_nn_backend(), data, queries, format = "csv";
   std::vector<std::string> nn_options;
   bool nearest = false;
   long long k = -1;
@@ -124,7 +124,8 @@ void add_nn_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   auto args = std::make_shared<NnArgs>();
   CLI::App* cmd = parent.add_subcommand("nn", "Nearest neighbours of states in a CSV file, on any NN backend");
   cmd->add_option("--space", args->space, "C-space spec, e.g. SE3, SE2^8, R2:1xSO2:0.5xR3")->required();
-  cmd->add_option("--backend", args->backend, "NN backend (default kd_tree):\n" + nn_backends().help());
+  cmd->add_option("--backend", args->backend,
+                  "NN backend (default " + default_nn_backend() + "):\n" + nn_backends().help());
   cmd->add_option("--nn-option", args->nn_options,
                   "a backend option as key=value (repeatable; the keys are in --backend's list, and `nncd list`)");
   cmd->add_option("--data", args->data, "CSV of states, one per line ('#' comments)")->required();

@@ -79,8 +79,9 @@ struct LpWithProgress {
 
 struct PlanArgs {
   ProblemArgs problem;
-  std::string planner, connect = "rnn", nn = "kd_tree", checker, new_state_check;
-  std::vector<std::string> nn_options;
+  std::string planner, connect = connections().default_entry().info.name, nn = default_nn_backend(), checker,
+                       new_state_check;
+  std::vector<std::string> nn_options, checker_options;
   long long n = 1000;
   std::optional<long long> iterations;
   bool n_given = false, inflate = false;
@@ -124,9 +125,20 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   if (!(options.spacing.value > 0.0) || !std::isfinite(options.spacing.value))
     throw InputError(std::string(args.step ? "--step" : "--res") + ": expected a positive spacing, got " +
                      format_number(options.spacing.value));
-  CheckerOptions checker_options;
-  if (args.inflate) checker_options.margin = problem_inflation_margin(problem, options.spacing);
   const std::string checker_name = args.checker.empty() ? problem.default_checker() : args.checker;
+  checkers().at(checker_name);  // an unknown name is an error of --checker, not of its options
+  ComponentOptions given_checker_options = ComponentOptions::parse(args.checker_options, "--checker-option");
+  if (args.inflate) {
+    if (given_checker_options.has("margin"))
+      throw InputError("give --inflate or --checker-option margin=..., not both");
+    given_checker_options.set("margin", problem_inflation_margin(problem, options.spacing));
+  }
+  CheckerOptions checker_options;
+  try {
+    checker_options = nncd::checker_options(checker_name, given_checker_options);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--checker-option: ") + e.what());
+  }
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);
@@ -204,7 +216,8 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option_function<long long>(
       "--iterations", [args](long long v) { args->iterations = v; },
       "iterations of a tree planner (the same as --n for it)");
-  cmd->add_option("--connect", args->connect, "rnn (default), knn or rnn-heuristic");
+  cmd->add_option("--connect", args->connect,
+                  "connection scheme (default " + args->connect + "):\n" + connections().help());
   cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option_function<double>(
       "--res", [args](double v) { args->res = v; }, "LP resolution, a fraction of the space's extent (default 0.01)");
@@ -216,10 +229,13 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--new-state-check", args->new_state_check,
                   "tree planners: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
                   "or separate (a CD call on it before LP-A)");
-  cmd->add_option("--nn", args->nn, "NN backend (default kd_tree):\n" + nn_backends().help());
+  cmd->add_option("--nn", args->nn, "NN backend (default " + default_nn_backend() + "):\n" + nn_backends().help());
   cmd->add_option("--nn-option", args->nn_options, "an NN backend option as key=value (repeatable; see --nn)");
   cmd->add_option("--checker", args->checker,
-                  "collision checker (default: fcl, or hypercube on the hypercube):\n" + checkers().help());
+                  "collision checker (default: " + default_checker(false) + ", or " + default_checker(true) +
+                      " on the hypercube):\n" + checkers().help());
+  cmd->add_option("--checker-option", args->checker_options,
+                  "a checker option as key=value (repeatable; see --checker)");
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
   cmd->add_flag("--inflate", args->inflate,
                 "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");

@@ -5,8 +5,11 @@
 //   LP/<scenario spec>/<checker>/res_milli:<r>  one valid_motion() per iteration,
 //   LP/<scenario spec>/<checker>/step_milli:<s>   resolution r/1000 of the extent or STEP s/1000
 //
-// fcl_nofield is nncd's fcl without its clearance test (CD, and LP at
-// res_milli:10): what the test adds or costs on each problem.
+// <checker>_nofield (fcl_nofield) is a checker with a clearance_field
+// option without its clearance test (CD, and LP at res_milli:10): what the
+// test adds or costs on each problem. CDSetup runs the scene's default
+// checker and the peer; LP every checker of surfaces (as FCL) and the
+// hypercube's.
 // Scenarios are the paper's four and the OMPL.app-format problems of data/
 // (cfg:<name>). Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
@@ -30,6 +33,7 @@
 
 #include <map>
 #include <memory>
+#include <string_view>
 
 #include "bench_problems.hpp"
 #include "nncd/collision/checker_registry.hpp"
@@ -118,15 +122,41 @@ const Workload& workload(const std::string& spec) {
   return *slot;
 }
 
+constexpr std::string_view kNoField = "_nofield";
+constexpr const char* kPeer = "omplapp_fcl";
+
+// The checker under "<name>_nofield", or empty for any other name.
+std::string nofield_base(const std::string& name) {
+  if (!name.ends_with(kNoField)) return "";
+  const std::string base = name.substr(0, name.size() - kNoField.size());
+  const CheckerEntry* entry = checkers().find(base);
+  return entry != nullptr && entry->info.option("clearance_field") != nullptr ? base : "";
+}
+
 std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::string& name) {
-  if (name == "omplapp_fcl") return std::make_unique<peers::OmplAppFclChecker>(*problem.scene);
-  if (name == "hypercube") return problem.make_checker();
-  if (name == "fcl_nofield") {  // the traversal alone: what the clearance test adds or costs
+  if (name == kPeer) return std::make_unique<peers::OmplAppFclChecker>(*problem.scene);
+  if (const std::string base = nofield_base(name); !base.empty()) {  // the traversal alone
     CheckerOptions options;
     options.clearance_field = false;
-    return problem.make_checker("fcl", options);
+    return problem.make_checker(base, options);
   }
   return problem.make_checker(name);
+}
+
+// The "<name>_nofield" variants of the checkers of `problem`.
+std::vector<std::string> nofield_checkers_for(const Problem& problem) {
+  std::vector<std::string> out;
+  if (problem.hypercube) return out;
+  for (const std::string& name : checkers_for(*problem.scene))
+    if (checkers().at(name).info.option("clearance_field") != nullptr) out.push_back(name + std::string(kNoField));
+  return out;
+}
+
+// Whether the LP sweep runs `checker`: FCL's semantics (nncd's and the peer)
+// and the hypercube's, not the analytic solids.
+bool sweeps_lp(const std::string& checker) {
+  const CheckerEntry* entry = checkers().find(checker);
+  return checker == kPeer || (entry != nullptr && (entry->info.has("surfaces") || entry->info.has("hypercube")));
 }
 
 // The checkers that apply to a problem (the registry's, with FCL as OMPL.app
@@ -134,7 +164,7 @@ std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::s
 std::vector<std::string> bench_checkers_for(const Problem& problem) {
   if (problem.hypercube) return {problem.default_checker()};
   std::vector<std::string> out = checkers_for(*problem.scene);
-  out.insert(out.begin() + 1, "omplapp_fcl");
+  out.insert(out.begin() + 1, kPeer);
   return out;
 }
 
@@ -243,19 +273,19 @@ const bool registered = [] {
     const std::string m = std::to_string(problem.triangle_count());
     for (const std::string& checker : bench_checkers_for(problem))
       add("CD/" + canonical + "/" + checker + "/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, checker); });
-    if (!problem.hypercube) {
-      add("CD/" + canonical + "/fcl_nofield/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, "fcl_nofield"); });
-      add("LP/" + canonical + "/fcl_nofield/res_milli:10",
-          [=](benchmark::State& s) { run_lp(s, canonical, "fcl_nofield", MotionSpacing::resolution(0.01)); });
+    for (const std::string& checker : nofield_checkers_for(problem)) {
+      add("CD/" + canonical + "/" + checker + "/m:" + m, [=](benchmark::State& s) { run_cd(s, canonical, checker); });
+      add("LP/" + canonical + "/" + checker + "/res_milli:10",
+          [=](benchmark::State& s) { run_lp(s, canonical, checker, MotionSpacing::resolution(0.01)); });
     }
     if (!problem.hypercube)
-      for (const std::string checker : {"fcl", "omplapp_fcl"})
+      for (const std::string& checker : {problem.default_checker(), std::string(kPeer)})
         add_guarded("CDSetup/" + canonical + "/" + checker,
                     [=](benchmark::State& s) { run_setup(s, canonical, checker); })
             ->Unit(benchmark::kMillisecond)
             ->Iterations(3);
     for (const std::string& checker : bench_checkers_for(problem)) {
-      if (checker != "fcl" && checker != "omplapp_fcl" && checker != "hypercube") continue;
+      if (!sweeps_lp(checker)) continue;
       for (int r : {2, 5, 10, 20, 50})
         add("LP/" + canonical + "/" + checker + "/res_milli:" + std::to_string(r),
             [=](benchmark::State& s) { run_lp(s, canonical, checker, MotionSpacing::resolution(r / 1000.0)); });

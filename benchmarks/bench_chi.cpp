@@ -198,7 +198,7 @@ peers::RunOutcome run_nncd_once(const Planner& planner, const S& space, ChiWorkl
   peers::RunOutcome out;  // the same summary as an OMPL run's
   {
     StateStore store(space.state_size());
-    const std::unique_ptr<NearestNeighbors> raw = make_index("kd_tree", space, store);
+    const std::unique_ptr<NearestNeighbors> raw = make_index(default_nn_backend(), space, store);
     Profiler profiler(true);
     TimedIndex nn(*raw, profiler);
     TimedChecker cd(*w.checker, profiler, w.probes);

@@ -10,6 +10,7 @@
 
 #include "nn_backends.hpp"
 #include "nn_data.hpp"
+#include "nncd/nn/factory.hpp"
 
 namespace nncd::bench {
 namespace {
@@ -111,12 +112,14 @@ void run_construction(benchmark::State& state, const std::string& backend, const
 
 // Combinations too slow to be worth running: all pairs at large n on
 // backends that answer it by n R-NN queries (quadratic where high
-// dimension defeats pruning) or by a full scan.
+// dimension defeats pruning) or by a full scan (capabilities "self_join"
+// and "scan" in nn/factory.hpp).
 bool worth_running(const std::string& backend, Op op, int n) {
   if (n > 100000) return op == Op::kNearest || op == Op::kBuild;
   if (op != Op::kAllPairs) return true;
-  if (backend == "linear") return n <= 1000;
-  return n <= 10000 || backend == "kd_tree" || backend == "random_grid";
+  const NnBackendEntry* entry = nn_backends().find(backend);  // nullptr: a peer
+  if (entry != nullptr && entry->info.has("scan")) return n <= 1000;
+  return n <= 10000 || (entry != nullptr && entry->info.has("self_join"));
 }
 
 // The size at which the issue sets SO(3) its goal (nearest under 3 us).
@@ -132,8 +135,9 @@ const bool registered = [] {
         for (const auto& [op, op_name] : kOps) {
           const bool needs_nearest = op == Op::kNearest || op == Op::kKNearest;
           // n R-NN queries cost minutes at n = 1e5 in 9+ dimensions.
-          const bool rnn_baseline = backend == "kd_tree_rnn" && op == Op::kAllPairs && (n <= 10000 || spec == "R6");
-          if (backend == "kd_tree_rnn" && !rnn_baseline) continue;
+          const bool is_baseline = !rnn_baseline_of(backend).empty();
+          const bool rnn_baseline = is_baseline && op == Op::kAllPairs && (n <= 10000 || spec == "R6");
+          if (is_baseline && !rnn_baseline) continue;
           if (!rnn_baseline && (!backend_applies(backend, spec, needs_nearest) || !worth_running(backend, op, n)))
             continue;
           const std::string name = "NN_" + op_name + "/" + backend + "/" + spec + "/n:" + std::to_string(n);

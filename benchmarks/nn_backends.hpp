@@ -11,7 +11,13 @@
 
 namespace nncd::bench {
 
+/// nncd's backends (the registry), then for each exact one that answers all
+/// pairs by a self-join "<name>_rnn" (the same index answering all pairs by
+/// n R-NN queries, the baseline the join must beat), then the peers.
 const std::vector<std::string>& bench_backends();
+
+/// The backend under a "<name>_rnn" baseline, or empty for any other name.
+std::string rnn_baseline_of(const std::string& bench_backend);
 
 /// Whether `backend` runs on `spec` (nanoflann: R^d only) for an operation
 /// that needs nearest / k-nearest queries or not (random_grid has neither).

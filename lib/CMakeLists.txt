@@ -40,11 +40,10 @@ nncd_target_defaults(nncd_nn_factory)
 # nncd::collision: meshes, scenes, and the checkers (FCL, libccd, boxes, hypercube).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fcl 0.7 REQUIRED)
-add_library(nncd_collision STATIC
-  src/collision/mesh.cpp src/collision/geometry.cpp src/collision/scene.cpp
-  src/collision/clearance_field.cpp src/collision/sphere_tree.cpp src/collision/obb_collider.cpp
-  src/collision/fcl_checker.cpp src/collision/ccd_checker.cpp src/collision/box_checker.cpp
-  src/collision/hypercube_checker.cpp src/collision/checker.cpp src/collision/checker_registry.cpp)
+# Every source of the area (a new checker is one more file, registered in
+# checker_registry.cpp).
+file(GLOB NNCD_COLLISION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/collision/*.cpp)
+add_library(nncd_collision STATIC ${NNCD_COLLISION_SOURCES})
 target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl ccd)
 nncd_target_defaults(nncd_collision)
 

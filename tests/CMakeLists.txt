@@ -53,9 +53,13 @@ target_link_libraries(nncd_test_nn_oracle PUBLIC GTest::gtest nncd::nn_factory n
 target_include_directories(nncd_test_nn_oracle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 nncd_target_defaults(nncd_test_nn_oracle)
 
-foreach(backend kd_tree gnat random_grid cgal_kd)
-  nncd_test(test_nn_${backend} test_nn_${backend}.cpp)
-  target_link_libraries(test_nn_${backend} PRIVATE nncd_test_nn_oracle)
+# One binary per test_nn_*.cpp: a backend's own tests are one new file, and
+# test_nn_every_backend.cpp runs every registered backend against the oracle.
+file(GLOB nn_backend_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_nn_*.cpp)
+foreach(source ${nn_backend_tests})
+  get_filename_component(target ${source} NAME_WE)
+  nncd_test(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE nncd_test_nn_oracle)
 endforeach()
 
 nncd_test(test_fcl_checker test_fcl_checker.cpp alloc_counter.cpp)

@@ -32,7 +32,8 @@ void expect_matches_oracle(const std::string& spec_text, const Backend& backend,
     ASSERT_EQ(index->size(), oracle.size());
 
     const double r_n = o.n > 1 ? connection_radius(atoms, o.n, 1.0).r_n : 0.5;
-    const std::vector<double> radii = {0.0, 0.25 * r_n, r_n, 2.0 * r_n, space.extent() * 1.01};
+    std::vector<double> radii = {0.0, 0.25 * r_n, r_n, 2.0 * r_n, space.extent() * 1.01};
+    if (o.within_r_n) radii.resize(3);
     const std::vector<std::size_t> ks = {0,
                                          1,
                                          2,

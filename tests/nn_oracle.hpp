@@ -79,6 +79,9 @@ struct OracleOptions {
   bool incremental = false;  // insert one by one instead of build()
   bool exact = true;         // false: only soundness (no false neighbours)
   bool check_remove = true;
+  /// Radius queries no larger than r_n: for a backend built for that one
+  /// radius (a "radius" option), which refuses larger ones by default.
+  bool within_r_n = false;
 };
 
 inline std::string describe(const std::string& spec, const OracleOptions& o) {

@@ -229,6 +229,11 @@ TEST(CliCollide, PrintsOneLinePerPose) {
   EXPECT_EQ(r.out, "0\n1\n0\n1\n0\n");
   const CliResult fat = run({"collide", "--scenario", "hypercube:d=2,mu=0.25", "--poses", poses, "--margin", "0.01"});
   EXPECT_EQ(fat.out, "0\n1\n0\n0\n0\n");
+  // --margin is a shorthand of the checker's option.
+  const CliResult option =
+      run({"collide", "--scenario", "hypercube:d=2,mu=0.25", "--poses", poses, "--checker-option", "margin=0.01"});
+  ASSERT_EQ(option.code, 0) << option.err;
+  EXPECT_EQ(option.out, fat.out);
 }
 
 TEST(CliCollide, OmplAppProblemStartAndGoalAreFreeAndTheWallIsNot) {
@@ -288,7 +293,15 @@ TEST(CliCollide, BadInputExitsTwoNamingWhatIsWrong) {
       {{"collide", "--problem", wall, "--poses", good, "--checker", "gjk"}, "gjk"},
       {{"collide", "--problem", wall, "--poses", good, "--checker", "box"}, "box"},
       {{"collide", "--problem", wall, "--poses", good, "--bv", "sphere"}, "sphere"},
-      {{"collide", "--problem", wall, "--poses", good, "--margin", "-1"}, "--margin"},
+      {{"collide", "--problem", wall, "--poses", good, "--margin", "-1"}, "--margin: fcl: option margin=-1"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker-option", "bv=OBB", "--bv", "RSS"}, "not both"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker-option", "cells=4"},
+       "--checker-option: fcl: unknown option 'cells' (expected one of: margin, bv, clearance_field, field_cells)"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker-option", "field_cells=5000"}, "field_cells=5000"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker-option", "margin"}, "expected key=value"},
+      {{"collide", "--scenario", "hypercube:d=2", "--poses", good, "--bv", "OBB"},
+       "--bv: hypercube: unknown option 'bv' (expected one of: margin)"},
+      {{"collide", "--problem", wall, "--poses", good, "--checker", "nope", "--margin", "1"}, "unknown checker 'nope'"},
   };
   for (const auto& [args, needle] : cases) {
     const CliResult r = run(args);
@@ -452,6 +465,10 @@ TEST(CliPlan, BadArgumentsExitTwo) {
        "--nn random_grid does not answer knn queries, which sprm_star with --connect knn asks"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn-option", "leaf_size=-3"},
        "kd_tree: option leaf_size=-3"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--inflate", "--checker-option", "margin=0.1"},
+       "give --inflate or --checker-option margin=..., not both"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "box", "--checker-option", "bv=OBB"},
+       "--checker-option: box: unknown option 'bv' (expected one of: margin)"},
   };
   for (const auto& [args, needle] : cases) {
     const CliResult r = run(args);
@@ -676,6 +693,11 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   EXPECT_NEAR(coarse["margin"].get<double>(), 2 * margin, 1e-12);
   const CliResult plain = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", "2"});
   EXPECT_EQ(nlohmann::json::parse(plain.out)["margin"], 0.0);
+  // A margin given as the checker's option is recorded as --inflate's is.
+  const CliResult given = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", "2",
+                               "--checker-option", "margin=0.0125"});
+  ASSERT_EQ(given.code, 0) << given.err;
+  EXPECT_EQ(nlohmann::json::parse(given.out)["margin"], 0.0125);
 
   ASSERT_TRUE(fine["solved"].get<bool>());
   PlannerResult result;

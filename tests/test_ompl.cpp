@@ -455,6 +455,12 @@ TEST(OmplProfile, CountsAgreeWithTheProblemsOwnAndTheProblemIsRestored) {
   EXPECT_NE(json.find("\"chi\":"), std::string::npos) << json;
   EXPECT_NE(json.find("\"counts\":{\"nn\":" + std::to_string(planner->numIterations()) + ","), std::string::npos)
       << json;
+  // The record names the components: nncd's default backend, and the
+  // problem's own checker by its class.
+  EXPECT_EQ(p.nn_backend, nncd::default_nn_backend());
+  EXPECT_NE(json.find("\"nn_backend\":\"" + nncd::default_nn_backend() + "\""), std::string::npos) << json;
+  EXPECT_EQ(p.checker, nncd::class_name(typeid(*checker)));
+  EXPECT_EQ(p.checker.find('<'), std::string::npos) << p.checker;
 
   EXPECT_EQ(problem.si->getStateValidityChecker(), checker);
   EXPECT_EQ(problem.si->getMotionValidator(), motion);
@@ -472,6 +478,7 @@ TEST(OmplProfile, PrmStarOnOmplsOwnGnat) {
   const nncd::OmplProfile p = nncd::profile_solve(planner, 0.5);
   EXPECT_TRUE(p.solved);
   EXPECT_FALSE(planner_uses_nncd(planner));
+  EXPECT_EQ(p.nn_backend, "ompl::NearestNeighborsGNATNoThreadSafety");
   EXPECT_GT(p.profile.count(nncd::Primitive::kKNearest), 0u);
   EXPECT_GT(p.profile.dist_evals, 0u);  // GNAT's distance function, counted
   EXPECT_EQ(p.vertices, planner.milestoneCount());

@@ -396,6 +396,7 @@ TEST(OmplSceneValidityChecker, RrtStarSolvesWallHoleAndThePeerAcceptsThePath) {
   const std::uint64_t calls0 = checker->calls(), checks0 = mv->checks();
   const nncd::OmplProfile run = nncd::profile_solve(planner, kBudgetSeconds);
   ASSERT_TRUE(run.solved) << run.to_json();
+  EXPECT_EQ(run.checker, checker->checker().name());  // the nncd checker inside, through the decorator
   // profile_solve saw every check: CD through its decorator, CD in LP through si.
   EXPECT_EQ(run.profile.count(nncd::Primitive::kCd), checker->calls() - calls0);
   EXPECT_EQ(run.profile.count(nncd::Primitive::kCdInLp), mv->checks() - checks0);

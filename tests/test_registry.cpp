@@ -94,6 +94,60 @@ TEST(Registry, OptionValidation) {
                std::logic_error);
 }
 
+// Each checker's schema is what it reads: checker_options() fills the
+// struct from it, and an option a checker does not read is an error both
+// as text and as a CheckerOptions field, never a silent default.
+TEST(CheckerRegistry, OptionsFollowTheSchema) {
+  ComponentOptions fcl;
+  fcl.set("bv", "OBB").set("clearance_field", "off").set("field_cells", 64).set("margin", 0.25);
+  const CheckerOptions o = checker_options("fcl", fcl);
+  EXPECT_EQ(o.bv, BvKind::kOBB);
+  EXPECT_FALSE(o.clearance_field);
+  EXPECT_EQ(o.field_cells, 64);
+  EXPECT_EQ(o.margin, 0.25);
+  const CheckerOptions defaults = checker_options("fcl", {});
+  EXPECT_EQ(defaults.bv, CheckerOptions{}.bv);
+  EXPECT_EQ(defaults.clearance_field, CheckerOptions{}.clearance_field);
+  EXPECT_EQ(checker_options("hypercube", ComponentOptions().set("margin", 0.5)).margin, 0.5);
+  const auto fails = [](const auto& make, const std::string& needle) {
+    try {
+      make();
+      ADD_FAILURE() << needle << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  fails([] { checker_options("box", ComponentOptions().set("bv", "OBB")); },
+        "box: unknown option 'bv' (expected one of: margin)");
+  fails([] { checker_options("fcl", ComponentOptions().set("bv", "sphere")); },
+        "fcl: option bv=sphere: expected one of: OBBRSS, OBB, RSS, AABB, kIOS");
+  fails([] { checker_options("fcl", ComponentOptions().set("margin", -1.0)); }, "fcl: option margin=-1");
+  const HypercubeWorld cube;
+  CheckerOptions with_bv;
+  with_bv.bv = BvKind::kAABB;
+  fails([&] { make_checker("hypercube", cube, with_bv, "hc"); },
+        "problem 'hc': checker hypercube has no option bv (it reads: margin)");
+  CheckerOptions no_field;
+  no_field.clearance_field = false;
+  fails([&] { make_checker("", cube, no_field, "hc"); }, "has no option clearance_field");
+  EXPECT_NO_THROW(make_checker("", cube, checker_options("hypercube", {}), "hc"));
+}
+
+// What a caller that names no component gets is declared by one entry.
+TEST(Registry, DefaultsAreEntries) {
+  int marked = 0;
+  for (const NnBackendEntry& e : nn_backends().entries()) marked += e.info.has("default");
+  EXPECT_EQ(marked, 1);
+  EXPECT_TRUE(nn_backends().at(default_nn_backend()).info.has("default"));
+  EXPECT_TRUE(nn_backends().at(default_nn_backend()).info.has("exact"));
+  EXPECT_NE(checkers().at(default_checker(false)).make_scene, nullptr);
+  EXPECT_NE(checkers().at(default_checker(true)).make_hypercube, nullptr);
+  EXPECT_EQ(&connections().default_entry(), &connections().entries().front());
+  // "scan" and "self_join" are what bench uses to size the all-pairs runs.
+  for (const NnBackendEntry& e : nn_backends().entries())
+    EXPECT_TRUE(e.info.has("all_pairs") || !(e.info.has("scan") || e.info.has("self_join"))) << e.info.name;
+}
+
 TEST(PlannerRegistry, DescriptorsMatchEntries) {
   std::vector<std::string> names;
   std::apply([&](const auto&... p) { (names.emplace_back(p.name), ...); }, planner_descriptors());

@@ -21,8 +21,16 @@ namespace {
 
 using State = std::vector<double>;
 
-const std::vector<std::string> kRigidKinds = {"fcl", "box", "ccd_gjk", "ccd_mpr"};
-const std::vector<std::string> kConvexKinds = {"fcl", "ccd_gjk", "ccd_mpr"};
+// Every registered checker of rigid-body scenes, and those a scene of convex
+// parts (not boxes) can use: a new checker is tested here by its entry.
+std::vector<std::string> scene_checkers(bool boxes) {
+  std::vector<std::string> out;
+  for (const CheckerEntry& e : checkers().entries())
+    if (e.make_scene != nullptr && (boxes || !e.info.has("needs:boxes"))) out.push_back(e.info.name);
+  return out;
+}
+const std::vector<std::string> kRigidKinds = scene_checkers(true);
+const std::vector<std::string> kConvexKinds = scene_checkers(false);
 
 struct Pose {
   const char* what;

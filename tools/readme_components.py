@@ -23,7 +23,7 @@ DASH = "–"  # a table cell with nothing to say
 # (key of `nncd list --json`, heading, the flag that picks one)
 KINDS = [
     ("nn_backends", "NN backends", "`--nn` / `--backend`, options `--nn-option key=value`"),
-    ("checkers", "Collision checkers", "`--checker`"),
+    ("checkers", "Collision checkers", "`--checker`, options `--checker-option key=value`"),
     ("planners", "Planners", "`--planner`"),
     ("connections", "Connection schemes", "`--connect`"),
     ("scenarios", "Scenarios", "`--scenario name:key=value,...`; every key optional, unknown keys or values are errors"),

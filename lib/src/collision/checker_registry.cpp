@@ -1,13 +1,17 @@
 // The checker registry: one entry per checker (docs/DESIGN.md, "The registry").
 #include "nncd/collision/checker_registry.hpp"
 
+#include <limits>
 #include "nncd/collision/box_checker.hpp"
 #include "nncd/collision/ccd_checker.hpp"
 #include "nncd/collision/fcl_checker.hpp"
+
 #include "nncd/core/error.hpp"
 
 namespace nncd {
 namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::unique_ptr<Checker> make_fcl(const Scene& s, const CheckerOptions& o) {
   return std::make_unique<FclChecker>(s, o);
@@ -34,6 +38,42 @@ std::string first_inexact(const Scene& scene, Exact exact) {
   return "";
 }
 
+// The options every checker takes, and FCL's own (CheckerOptions).
+OptionSpec margin_option() {
+  return {"margin",
+          OptionSpec::Type::kReal,
+          "inflate the robots by this distance (local/inflation.hpp)",
+          0,
+          kInf,
+          false,
+          {},
+          "0"};
+}
+
+std::vector<std::string> bv_names() { return {"OBBRSS", "OBB", "RSS", "AABB", "kIOS"}; }
+
+std::vector<OptionSpec> fcl_options() {
+  return {margin_option(),
+          {"bv", OptionSpec::Type::kChoice, "bounding volume of every FCL model (OMPL.app: OBBRSS)", 0, 0, false,
+           bv_names(), "OBBRSS"},
+          {"clearance_field",
+           OptionSpec::Type::kChoice,
+           "clear robots far from every obstacle by a distance grid (exact; off: FCL on every check)",
+           0,
+           0,
+           false,
+           {"on", "off"},
+           "on"},
+          {"field_cells",
+           OptionSpec::Type::kInt,
+           "cells of the distance grid along its longest side (0: a twelfth of the smallest robot)",
+           0,
+           512,
+           false,
+           {},
+           "0"}};
+}
+
 }  // namespace
 
 const Registry<CheckerEntry>& checkers() {
@@ -43,23 +83,39 @@ const Registry<CheckerEntry>& checkers() {
           {{"fcl",
             "FCL's answer as OMPL.app calls it, sooner: clearance field, sphere trees, FCL's own hierarchies",
             {"surfaces", "scene", "needs:meshes"},
-            {}},
+            fcl_options()},
            make_fcl,
            nullptr},
-          {{"box", "analytic oriented boxes, 15-axis separating test", {"solids", "scene", "needs:boxes"}, {}},
+          {{"box",
+            "analytic oriented boxes, 15-axis separating test",
+            {"solids", "scene", "needs:boxes"},
+            {margin_option()}},
            make_box,
            nullptr},
-          {{"ccd_gjk", "libccd's GJK on convex parts", {"solids", "scene", "needs:convex_parts"}, {}},
+          {{"ccd_gjk", "libccd's GJK on convex parts", {"solids", "scene", "needs:convex_parts"}, {margin_option()}},
            make_gjk,
            nullptr},
-          {{"ccd_mpr", "libccd's MPR on convex parts", {"solids", "scene", "needs:convex_parts"}, {}},
+          {{"ccd_mpr", "libccd's MPR on convex parts", {"solids", "scene", "needs:convex_parts"}, {margin_option()}},
            make_mpr,
            nullptr},
-          {{"hypercube", "a point against one closed cube in [0,1]^d, O(d)", {"solids", "hypercube"}, {}},
+          {{"hypercube",
+            "a point against one closed cube in [0,1]^d, O(d)",
+            {"solids", "hypercube"},
+            {margin_option()}},
            nullptr,
            make_hypercube},
       });
   return registry;
+}
+
+const std::string& default_checker(bool hypercube) {
+  static const auto first = [](bool cube) {
+    for (const CheckerEntry& e : checkers().entries())
+      if (cube ? e.make_hypercube != nullptr : e.make_scene != nullptr) return e.info.name;
+    throw std::logic_error("no checker registered for this world");
+  };
+  static const std::string scene = first(false), cube = first(true);
+  return hypercube ? cube : scene;
 }
 
 std::string scene_lacks(const CheckerEntry& entry, const Scene& scene) {
@@ -76,6 +132,21 @@ std::string scene_lacks(const CheckerEntry& entry, const Scene& scene) {
 
 namespace {
 
+// An option set away from its default that `entry` does not read: an error,
+// never a silent default.
+void require_read(const CheckerEntry& entry, const CheckerOptions& options, std::string_view what) {
+  const CheckerOptions defaults;
+  const auto require = [&](bool differs, const char* key) {
+    if (differs && entry.info.option(key) == nullptr)
+      throw InputError("problem '" + std::string(what) + "': checker " + entry.info.name + " has no option " + key +
+                       " (it reads: " + entry.info.option_keys() + ")");
+  };
+  require(options.margin != defaults.margin, "margin");
+  require(options.bv != defaults.bv, "bv");
+  require(options.clearance_field != defaults.clearance_field, "clearance_field");
+  require(options.field_cells != defaults.field_cells, "field_cells");
+}
+
 std::string world_checkers(bool hypercube) {
   std::string out;
   for (const CheckerEntry& e : checkers().entries())
@@ -88,23 +159,38 @@ std::string world_checkers(bool hypercube) {
 
 std::unique_ptr<Checker> make_checker(std::string_view name, const Scene& scene, const CheckerOptions& options,
                                       std::string_view what) {
-  const CheckerEntry& entry = checkers().at(name.empty() ? "fcl" : name);
+  const CheckerEntry& entry = checkers().at(name.empty() ? default_checker(false) : name);
   if (entry.make_scene == nullptr)
     throw InputError("problem '" + std::string(what) + "': checker " + entry.info.name +
                      " does not check a rigid-body scene (expected one of: " + world_checkers(false) + ")");
   const std::string lacks = scene_lacks(entry, scene);
   if (!lacks.empty())
     throw InputError("problem '" + std::string(what) + "': checker " + entry.info.name + " cannot check it: " + lacks);
+  require_read(entry, options, what);
   return entry.make_scene(scene, options);
 }
 
 std::unique_ptr<Checker> make_checker(std::string_view name, const HypercubeWorld& world, const CheckerOptions& options,
                                       std::string_view what) {
-  const CheckerEntry& entry = checkers().at(name.empty() ? "hypercube" : name);
+  const CheckerEntry& entry = checkers().at(name.empty() ? default_checker(true) : name);
   if (entry.make_hypercube == nullptr)
     throw InputError("problem '" + std::string(what) + "': checker " + entry.info.name +
                      " does not check the hypercube (expected: " + world_checkers(true) + ")");
+  require_read(entry, options, what);
   return entry.make_hypercube(world, options);
+}
+
+CheckerOptions checker_options(std::string_view name, const ComponentOptions& given) {
+  const CheckerEntry& entry = checkers().at(name);
+  const ResolvedOptions resolved(entry.info, given);
+  CheckerOptions options;
+  options.margin = resolved.real("margin");
+  if (entry.info.option("bv") != nullptr) {
+    options.bv = parse_bv_kind(resolved.choice("bv"));
+    options.clearance_field = resolved.choice("clearance_field") == "on";
+    options.field_cells = static_cast<int>(resolved.integer("field_cells"));
+  }
+  return options;
 }
 
 std::vector<std::string> checkers_for(const Scene& scene) {

@@ -20,6 +20,12 @@ const OptionSpec* ComponentInfo::option(std::string_view key) const {
   return nullptr;
 }
 
+std::string ComponentInfo::option_keys() const {
+  std::string out;
+  for (const OptionSpec& o : options) out += (out.empty() ? "" : ", ") + o.key;
+  return out.empty() ? "none" : out;
+}
+
 ComponentOptions& ComponentOptions::set(const std::string& key, const std::string& value) {
   values_[key] = value;
   return *this;
@@ -95,10 +101,9 @@ std::string describe_option(const OptionSpec& o) {
 ResolvedOptions::ResolvedOptions(const ComponentInfo& info, const ComponentOptions& given) : component_(info.name) {
   for (const auto& [key, text] : given.values()) {
     if (info.option(key) != nullptr) continue;
-    std::string known;
-    for (const OptionSpec& o : info.options) known += (known.empty() ? "" : ", ") + o.key;
     throw InputError(info.name + ": unknown option '" + key + "' (" +
-                     (known.empty() ? std::string("it takes none") : "expected one of: " + known) + ")");
+                     (info.options.empty() ? std::string("it takes none") : "expected one of: " + info.option_keys()) +
+                     ")");
   }
   for (const OptionSpec& o : info.options) {
     const auto it = given.values().find(o.key);

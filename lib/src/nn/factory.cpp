@@ -17,6 +17,8 @@ const Registry<NnBackendEntry>& nn_backends() {
   return registry;
 }
 
+const std::string& default_nn_backend() { return nn_backends().default_entry().info.name; }
+
 const std::vector<std::string>& nn_backend_names() {
   static const std::vector<std::string> names = nn_backends().names();
   return names;

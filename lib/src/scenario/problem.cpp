@@ -43,7 +43,7 @@ std::unique_ptr<Checker> Problem::make_checker(std::string_view checker, const C
   return nncd::make_checker(checker, scene_of(*this), options, name);
 }
 
-std::string Problem::default_checker() const { return hypercube ? "hypercube" : "fcl"; }
+std::string Problem::default_checker() const { return nncd::default_checker(hypercube.has_value()); }
 
 void Problem::write_obj(std::ostream& out) const {
   out << "# nncd problem " << name << ", space " << space() << ", m = " << triangle_count() << "\n";

@@ -29,7 +29,10 @@ struct CheckStats {
 /// The bounding volume of FCL's BVH models (FCL's BVHModel<BV>).
 enum class BvKind { kOBBRSS, kOBB, kRSS, kAABB, kKIOS };
 
-/// Options of the checkers; each reads what applies to it.
+/// Options of the checkers, each field an option of the registry's schema
+/// (collision/checker_registry.hpp: margin for every checker, the rest for
+/// fcl); checker_options() fills it from `key=value` texts, and make_checker
+/// refuses a field set away from its default that the checker does not read.
 struct CheckerOptions {
   /// Inflation: a robot closer than `margin` to an obstacle (2 margin to
   /// another robot) is in collision. With the local planner's spacing this

@@ -31,17 +31,27 @@ struct CheckerEntry {
 /// checks a world is that world's default.
 const Registry<CheckerEntry>& checkers();
 
+/// The default checker of a rigid-body scene (false) or of the hypercube.
+const std::string& default_checker(bool hypercube);
+
 /// Empty when every body of `scene` has what `entry` reads, else which body
 /// lacks it and what to use instead.
 std::string scene_lacks(const CheckerEntry& entry, const Scene& scene);
 
-/// The named checker of `scene` (an empty name: the default, fcl). Throws
+/// The named checker of `scene` (an empty name: the default). Throws
 /// InputError, naming `what` (the problem), for an unknown name, a checker
-/// of another world, or a scene lacking what the checker reads.
+/// of another world, a scene lacking what the checker reads, or an option
+/// set that the checker does not read (bv for box, say).
 std::unique_ptr<Checker> make_checker(std::string_view name, const Scene& scene, const CheckerOptions& options,
                                       std::string_view what);
 std::unique_ptr<Checker> make_checker(std::string_view name, const HypercubeWorld& world, const CheckerOptions& options,
                                       std::string_view what);
+
+/// The named checker's options from `key=value` texts (`--checker-option`),
+/// checked against its schema: margin for every checker; bv,
+/// clearance_field and field_cells for fcl. InputError names the checker,
+/// the key and what was expected.
+CheckerOptions checker_options(std::string_view name, const ComponentOptions& given);
 
 /// The names of the checkers that can check `scene` (what it holds allows).
 std::vector<std::string> checkers_for(const Scene& scene);

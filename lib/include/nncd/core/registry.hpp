@@ -42,6 +42,8 @@ struct ComponentInfo {
 
   bool has(std::string_view capability) const;
   const OptionSpec* option(std::string_view key) const;
+  /// "key1, key2", or "none".
+  std::string option_keys() const;
 };
 
 /// Option values as given (text, as on the command line), not yet checked.
@@ -107,6 +109,15 @@ class Registry {
   const Entry& at(std::string_view name) const {
     if (const Entry* e = find(name)) return *e;
     throw InputError("unknown " + kind_ + " '" + std::string(name) + "' (expected one of: " + joined_names() + ")");
+  }
+
+  /// The entry whose capabilities include "default", else the first: what a
+  /// caller that names none gets, declared by the entry itself.
+  const Entry& default_entry() const {
+    for (const Entry& e : entries_)
+      if (e.info.has("default")) return e;
+    if (entries_.empty()) throw std::logic_error("no " + kind_ + " registered");
+    return entries_.front();
   }
 
   std::vector<std::string> names() const {

@@ -7,7 +7,10 @@
 //
 // Capabilities of a backend entry: "exact" or "approximate"; the queries it
 // answers, "nearest", "knn", "within", "all_pairs"; "insert" and "remove"
-// when it grows and shrinks one state at a time.
+// when it grows and shrinks one state at a time; "scan" when every query
+// reads every state (the oracle); "self_join" when all pairs is one
+// traversal of the structure, not n radius queries; "default" on the one
+// backend a caller gets when it names none.
 
 #include <memory>
 #include <stdexcept>
@@ -32,6 +35,10 @@ struct NnBackendEntry {
 
 /// Every backend, in the order `nncd list` shows them.
 const Registry<NnBackendEntry>& nn_backends();
+
+/// The backend of a caller that names none (`nncd nn`, `nncd plan`, the
+/// OMPL adapter): the entry marked "default".
+const std::string& default_nn_backend();
 
 /// The names make_index() accepts.
 const std::vector<std::string>& nn_backend_names();

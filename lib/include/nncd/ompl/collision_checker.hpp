@@ -77,6 +77,7 @@
 
 #include "nncd/collision/checker.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/ompl/named_checker.hpp"
 #include "nncd/ompl/problem.hpp"
 #include "nncd/ompl/space.hpp"
 #include "nncd/ompl/state_reader.hpp"
@@ -92,7 +93,7 @@ struct OmplCollisionOptions {
 };
 
 /// isValid(state) = the OMPL space's bounds, then an nncd Checker (see the header).
-class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker {
+class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker, public OmplNamedChecker {
  public:
   /// Builds problem.make_checker(options.kind, options.checker) (FclChecker
   /// by default) after checking the layout. Throws InputError when the
@@ -118,6 +119,8 @@ class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker {
     reader_.read(state, values_.data());
     return checker_->valid(values_.data());
   }
+
+  std::string checker_name() const override { return checker_->name(); }
 
   /// The nncd checker, and its counts (the calls that passed the OMPL bounds).
   Checker& checker() const { return *checker_; }

@@ -20,9 +20,6 @@
 
 namespace nncd {
 
-/// The backend used when neither a setter nor NNCD_BACKEND names one.
-inline constexpr const char* kDefaultOmplBackend = "kd_tree";
-
 /// The backends OmplNearestNeighbors accepts: exact, and answering nearest,
 /// k-nearest, radius, insert and remove (random_grid is neither).
 inline const std::vector<std::string>& ompl_backend_names() {
@@ -41,7 +38,7 @@ inline const std::vector<std::string>& ompl_backend_names() {
 /// What a default-constructed OmplNearestNeighbors learns from its scope.
 struct OmplNnContext {
   ompl::base::SpaceInformationPtr si;
-  std::string backend;  // empty: NNCD_BACKEND, else kDefaultOmplBackend
+  std::string backend;  // empty: NNCD_BACKEND, else default_nn_backend()
   /// Optional: a std::function<const ompl::base::State*(const T&)> for the
   /// planner's element type T (used only by an OmplNearestNeighbors<T>).
   std::any state_of;
@@ -71,7 +68,7 @@ namespace detail {
 inline std::string ompl_backend_of(const std::string& given) {
   const char* env = std::getenv("NNCD_BACKEND");
   const bool from_env = given.empty() && env != nullptr && *env != '\0';
-  const std::string name = !given.empty() ? given : from_env ? std::string(env) : std::string(kDefaultOmplBackend);
+  const std::string name = !given.empty() ? given : from_env ? std::string(env) : default_nn_backend();
   const auto& names = ompl_backend_names();
   if (std::find(names.begin(), names.end(), name) != names.end()) return name;
   std::string known;

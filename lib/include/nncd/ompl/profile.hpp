@@ -175,6 +175,11 @@ class OmplProfiler {
   /// and in them now.
   std::size_t nn_adds() const { return timing_->adds.load(std::memory_order_relaxed); }
   std::size_t nn_size() const { return nn_adds() - timing_->removes.load(std::memory_order_relaxed); }
+  /// The planner's NN backend: nncd's name ("kd_tree"), OMPL's class
+  /// ("ompl::NearestNeighborsGNATNoThreadSafety"), or empty when untimed.
+  const std::string& nn_backend() const { return timing_->backend; }
+  /// What answers the validity checks (ompl_checker_name()).
+  std::string checker_name() const { return ompl_checker_name(*checker0_); }
   /// The CD decorator this installed (nullptr when the checker was timed already).
   const OmplTimedValidityChecker* checker() const { return cd_; }
 
@@ -196,12 +201,15 @@ struct OmplProfile {
   bool solved = false;       // an exact solution
   double cost = 0.0;         // the solution path's cost under the objective (0 when not solved)
   std::size_t vertices = 0;  // points in the planner's NN structures at the end
+  std::string nn_backend;    // OmplProfiler::nn_backend(); empty: NN untimed
+  std::string checker;       // OmplProfiler::checker_name()
   Profile profile;
 
   double chi() const { return profile.chi(); }
 
   /// One JSON object with `nncd plan`'s record keys (profile/record.hpp:
-  /// time_s, counts, chi, clock_overhead_ns, timing_notes) and the run's.
+  /// time_s, counts, chi, clock_overhead_ns, timing_notes) and the run's:
+  /// planner, status, solved, cost, vertices, nn_backend, checker, stack.
   std::string to_json() const {
     nlohmann::ordered_json json;
     json["planner"] = planner;
@@ -209,6 +217,8 @@ struct OmplProfile {
     json["solved"] = solved;
     json["cost"] = solved ? nlohmann::ordered_json(cost) : nlohmann::ordered_json(nullptr);
     json["vertices"] = vertices;
+    json["nn_backend"] = nn_backend.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(nn_backend);
+    json["checker"] = checker;
     json["stack"] = "ompl";
     write_profile(profile, json);
     return json.dump();
@@ -226,6 +236,8 @@ OmplProfile profile_solve(P& planner, const ompl::base::PlannerTerminationCondit
     out.status = profiler.solve(ptc);
     out.profile = profiler.profile();
     out.vertices = profiler.nn_size();
+    out.nn_backend = profiler.nn_backend();
+    out.checker = profiler.checker_name();
   }
   out.planner = planner.getName();
   // Solved: a path that ends in the goal (PRM calls an exact path that

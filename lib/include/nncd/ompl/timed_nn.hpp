@@ -14,6 +14,7 @@
 
 #include <ompl/datastructures/NearestNeighbors.h>
 
+#include "nncd/core/type_name.hpp"
 #include "nncd/ompl/nearest_neighbors.hpp"
 #include "nncd/profile/profiler.hpp"
 
@@ -25,6 +26,9 @@ namespace nncd {
 struct OmplNnTiming {
   Profiler* profiler = nullptr;
   std::atomic<std::size_t> adds{0}, removes{0}, structures{0};
+  /// The first structure's backend: nncd's name, or OMPL's class (for the
+  /// run record); set on the planner's thread when it is constructed.
+  std::string backend;
 };
 
 /// What TimedOmplNn constructed on this thread wrap (scopes nest).
@@ -88,7 +92,8 @@ class TimedOmplNn final : public ompl::NearestNeighbors<T> {
       : timing_(scope.timing()),
         inner_(scope.take_inner<T>()),
         nncd_(dynamic_cast<const OmplNearestNeighbors<T>*>(inner_.get())) {
-    ++timing_->structures;
+    if (timing_->structures++ == 0)
+      timing_->backend = nncd_ != nullptr ? nncd_->backend() : class_name(typeid(*inner_));
     if (nncd_) return;  // counts its own evaluations, needs no distance function
     typename Base::DistanceFunction distance = inner_->getDistanceFunction();
     if (!distance) distance = scope.space_distance<T>();

@@ -21,6 +21,8 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/StateValidityChecker.h>
 
+#include "nncd/core/type_name.hpp"
+#include "nncd/ompl/named_checker.hpp"
 #include "nncd/profile/profiler.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/profile/timed_motion.hpp"
@@ -83,6 +85,16 @@ class OmplTimedValidityChecker final : public ompl::base::StateValidityChecker, 
   bool in_lp_ = false;
   mutable std::uint64_t calls_ = 0;
 };
+
+/// What answers `checker`, for the run record: the nncd checker's name
+/// (through the timing decorator), else the checker's class without its
+/// template arguments ("ompl::app::FCLStateValidityChecker").
+inline std::string ompl_checker_name(const ompl::base::StateValidityChecker& checker) {
+  if (const auto* timed = dynamic_cast<const OmplTimedValidityChecker*>(&checker); timed != nullptr && timed->inner())
+    return ompl_checker_name(*timed->inner());
+  if (const auto* named = dynamic_cast<const OmplNamedChecker*>(&checker)) return named->checker_name();
+  return class_name(typeid(checker));
+}
 
 /// LP: the problem's motion validator, each checkMotion timed as kLp.
 class OmplTimedMotionValidator final : public ompl::base::MotionValidator {

@@ -15,7 +15,7 @@ std::unique_ptr<NearestNeighbors> make(const S& space, const StateStore& store, 
 NnBackendEntry linear_backend() {
   return {{"linear",
            "the oracle: every distance, O(n) per query",
-           {"exact", "nearest", "knn", "within", "all_pairs", "insert", "remove"},
+           {"exact", "scan", "nearest", "knn", "within", "all_pairs", "insert", "remove"},
            {}},
           NNCD_INDEX_MAKERS(make)};
 }

@@ -29,7 +29,7 @@ NnBackendEntry random_grid_backend() {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   return {{"random_grid",
            "randomly shifted grids built for one radius: R-NN and all pairs, may miss a neighbour",
-           {"approximate", "within", "all_pairs", "insert", "remove"},
+           {"approximate", "within", "all_pairs", "self_join", "insert", "remove"},
            {{"radius", T::kReal, "the R-NN radius the grids are built for (the CLI sets r)", 0, kInf, true, {}, ""},
             {"target_recall", T::kReal, "expected share of true neighbours found", 0, 0.999999, true, {}, "0.99"},
             {"grids", T::kInt, "number of grids; 0: the least reaching target_recall", 0, 4096, false, {}, "0"},
