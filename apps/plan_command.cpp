@@ -190,6 +190,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["connect"] = connection_name(options.connection);
     if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
     json["nn_backend"] = args.nn;
+    json["nn_structure"] = raw->structure();  // what answered at the end (auto: linear or kd_tree)
     json["checker"] = checker_name;
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;

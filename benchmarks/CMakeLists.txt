@@ -5,7 +5,7 @@ if(NOT NNCD_HAVE_OMPL)
 endif()
 
 # One binary, one file per area; families are named Area/Variant/arg:value.
-add_executable(bench bench_main.cpp bench_space.cpp bench_nn.cpp nn_backends.cpp bench_cd.cpp
+add_executable(bench bench_main.cpp bench_space.cpp bench_nn.cpp bench_nn_grow.cpp nn_backends.cpp bench_cd.cpp
                      bench_chi.cpp)
 target_include_directories(bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench PRIVATE nncd::volume nncd::nn_factory nncd::scenario nncd::local nncd::planner nncd::profile

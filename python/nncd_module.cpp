@@ -339,6 +339,7 @@ PYBIND11_MODULE(_nncd, m) {
       .def("_cpp_seconds", &PyIndex::cpp_seconds, py::arg("op"), py::arg("queries"), py::arg("arg"));
 
   m.def("backends", &nncd::nn_backend_names, "the NN backends' names");
+  m.def("default_backend", &nncd::default_nn_backend, "the backend an Index gets when it names none");
   m.def("collide", &collide, py::arg("problem"), py::arg("poses"), py::arg("checker") = "");
   m.def("run_cli", &run_cli, py::arg("args"));
 }

@@ -15,6 +15,7 @@
 
 #include "cli.hpp"
 #include "nncd/core/format.hpp"
+#include "nncd/nn/factory.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/ball_volume.hpp"
@@ -190,11 +191,11 @@ TEST(CliNn, BadInputNamesTheFileAndLine) {
        "--backend random_grid does not answer nearest queries"},
       {{"nn", "--space", "SE2", "--data", good, "--r", "0", "--backend", "random_grid"},
        "random_grid is built for one radius: it needs --r or --all-pairs > 0"},
-      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--nn-option", "leaf_size=0"},
+      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--backend", "kd_tree", "--nn-option", "leaf_size=0"},
        "kd_tree: option leaf_size=0: expected integer in [1, 1048576]"},
-      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--nn-option", "leaf_size=2.5"},
+      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--backend", "kd_tree", "--nn-option", "leaf_size=2.5"},
        "kd_tree: option leaf_size=2.5: expected integer"},
-      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--nn-option", "depth=3"},
+      {{"nn", "--space", "SE2", "--data", good, "--nearest", "--backend", "kd_tree", "--nn-option", "depth=3"},
        "kd_tree: unknown option 'depth' (expected one of: leaf_size, bounds)"},
       {{"nn", "--space", "SE2", "--data", good, "--nearest", "--nn-option", "leaf_size"},
        "--nn-option: expected key=value, got 'leaf_size'"},
@@ -463,8 +464,11 @@ TEST(CliPlan, BadArgumentsExitTwo) {
        "--nn random_grid does not answer nearest queries, which rrt_star asks"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "random_grid", "--connect", "knn"},
        "--nn random_grid does not answer knn queries, which sprm_star with --connect knn asks"},
-      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn-option", "leaf_size=-3"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "kd_tree", "--nn-option", "leaf_size=-3"},
        "kd_tree: option leaf_size=-3"},
+      // Naming no backend is naming the default, whose options are checked.
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn-option", "min_tree_size=0"},
+       default_nn_backend() + ": option min_tree_size=0"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--inflate", "--checker-option", "margin=0.1"},
        "give --inflate or --checker-option margin=..., not both"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "box", "--checker-option", "bv=OBB"},

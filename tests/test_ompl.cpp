@@ -181,7 +181,7 @@ TEST(OmplSpace, NestedCompoundsMultiplyWeightsAndUnknownSpacesHaveNone) {
 // through random adds and removals.
 TEST(OmplNearestNeighbors, MatchesOmplLinearOnEverySpaceAndBackend) {
   const auto& backends = nncd::ompl_backend_names();
-  EXPECT_EQ(backends, (std::vector<std::string>{"linear", "kd_tree", "gnat", "cgal_kd"}));
+  EXPECT_EQ(backends, (std::vector<std::string>{"linear", "kd_tree", "gnat", "cgal_kd", "auto"}));
   std::mt19937 rng(2);
   for (const std::string& text : kSpecs) {
     const auto si = make_si(text);
@@ -325,9 +325,9 @@ TEST(OmplNearestNeighbors, FallsBackToGnatWhenItCannotUseNncd) {
   EXPECT_EQ(nn->nearest(q.get()), b.get());
 }
 
-TEST(OmplNearestNeighbors, BackendComesFromTheSetterThenNncdBackendThenKdTree) {
+TEST(OmplNearestNeighbors, BackendComesFromTheSetterThenNncdBackendThenTheDefault) {
   const auto si = make_si("R2");
-  EXPECT_EQ(make_adapter(si, "")->backend(), "kd_tree");
+  EXPECT_EQ(make_adapter(si, "")->backend(), nncd::default_nn_backend());
   ::setenv("NNCD_BACKEND", "gnat", 1);
   EXPECT_EQ(make_adapter(si, "")->backend(), "gnat");
   EXPECT_EQ(make_adapter(si, "linear")->backend(), "linear");

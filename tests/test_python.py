@@ -155,3 +155,8 @@ def test_bad_input_is_a_value_error_naming_it():
         nncd.plan("prm", scenario="grid3d")
     with pytest.raises(ValueError, match="no_such.cfg"):
         nncd.collide("no_such.cfg", np.zeros((1, 7)))
+
+
+def test_an_index_naming_no_backend_gets_the_default():
+    assert nncd.default_backend() in nncd.backends()
+    assert nncd.Index("SE3").backend == nncd.default_backend()

@@ -24,12 +24,12 @@ subclass, for what the library refuses) naming the argument.
 
 import json as _json
 
-from ._nncd import InputError, Space, backends
+from ._nncd import InputError, Space, backends, default_backend
 from ._nncd import Index as _Index
 from ._nncd import collide as _collide
 from ._nncd import run_cli as _run_cli
 
-__all__ = ["Space", "Index", "radius", "collide", "plan", "read_runs", "backends", "cli", "InputError"]
+__all__ = ["Space", "Index", "radius", "collide", "plan", "read_runs", "backends", "default_backend", "cli", "InputError"]
 
 
 def cli(*args):
@@ -57,10 +57,11 @@ class Index:
     (m, state_size) array (or one state) and return NumPy arrays; results
     are sorted nearest first, ties by id, with true distances."""
 
-    def __init__(self, space, backend="kd_tree", radius=0.0):
-        """`radius`: random_grid's query radius (the only backend that needs
+    def __init__(self, space, backend=None, radius=0.0):
+        """`backend`: None for nncd's default (nncd.default_backend()).
+        `radius`: random_grid's query radius (the only backend that needs
         one; it answers R-NN and all-pairs at that radius, approximately)."""
-        self._index = _Index(space, backend, float(radius))
+        self._index = _Index(space, default_backend() if backend is None else backend, float(radius))
 
     @property
     def backend(self):

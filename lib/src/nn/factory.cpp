@@ -4,7 +4,7 @@
 
 namespace nncd {
 
-#define NNCD_NN_BACKENDS(X) X(linear) X(kd_tree) X(gnat) X(cgal_kd) X(random_grid)
+#define NNCD_NN_BACKENDS(X) X(linear) X(kd_tree) X(gnat) X(cgal_kd) X(random_grid) X(auto)
 
 #define NNCD_DECLARE_BACKEND(name) NnBackendEntry name##_backend();
 NNCD_NN_BACKENDS(NNCD_DECLARE_BACKEND)

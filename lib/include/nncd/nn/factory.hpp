@@ -9,7 +9,9 @@
 // answers, "nearest", "knn", "within", "all_pairs"; "insert" and "remove"
 // when it grows and shrinks one state at a time; "scan" when every query
 // reads every state (the oracle); "self_join" when all pairs is one
-// traversal of the structure, not n radius queries; "default" on the one
+// traversal of the structure, not n radius queries; "rebuilds" when the
+// first query after an insert or remove rebuilds the structure (a tree
+// planner's pattern costs O(n^2 log n)); "default" on the one
 // backend a caller gets when it names none.
 
 #include <memory>

@@ -38,6 +38,9 @@ class NearestNeighbors {
   virtual ~NearestNeighbors() = default;
 
   virtual std::string name() const = 0;
+  /// The structure answering now: name(), except for a backend that picks
+  /// one (auto: "linear" or "kd_tree"), for the run record.
+  virtual std::string structure() const { return name(); }
   virtual bool exact() const { return true; }
   virtual bool supports(NnQuery) const { return true; }
 

@@ -1,7 +1,7 @@
 #pragma once
 // nncd's NN backends inside any OMPL planner:
 //
-//   nncd::use_nncd_nearest_neighbors(*planner);              // NNCD_BACKEND or kd_tree
+//   nncd::use_nncd_nearest_neighbors(*planner);              // NNCD_BACKEND or default_nn_backend()
 //   nncd::use_nncd_nearest_neighbors(*planner, "gnat");      // a named backend
 //
 // OmplNearestNeighbors<T> is an ompl::NearestNeighbors<T>, so it is what
@@ -340,7 +340,7 @@ OmplNnContext ompl_nn_context(P& planner, std::string backend = {}) {
 }
 
 /// One line: `planner` now uses nncd's `backend` (empty: NNCD_BACKEND, else
-/// kd_tree) for its NN structure. Clears the planner, as its
+/// default_nn_backend()) for its NN structure. Clears the planner, as its
 /// setNearestNeighbors<>() does.
 template <class P>
 void use_nncd_nearest_neighbors(P& planner, std::string backend = {}) {

@@ -17,7 +17,7 @@ std::unique_ptr<NearestNeighbors> make(const S& space, const StateStore& store, 
 NnBackendEntry cgal_kd_backend() {
   return {{"cgal_kd",
            "CGAL's Kd_tree with nncd's distance (rebuilt on change)",
-           {"exact", "nearest", "knn", "within", "all_pairs", "insert", "remove"},
+           {"exact", "nearest", "knn", "within", "all_pairs", "insert", "remove", "rebuilds"},
            {{"bucket_size",
              OptionSpec::Type::kInt,
              "most points in a leaf (CGAL's default 10)",

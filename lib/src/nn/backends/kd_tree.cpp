@@ -21,7 +21,7 @@ std::unique_ptr<NearestNeighbors> make(const S& space, const StateStore& store, 
 NnBackendEntry kd_tree_backend() {
   return {{"kd_tree",
            "nncd's kd-tree over weighted, wrapped and quaternion coordinates (dynamic)",
-           {"exact", "nearest", "knn", "within", "all_pairs", "self_join", "insert", "remove", "default"},
+           {"exact", "nearest", "knn", "within", "all_pairs", "self_join", "insert", "remove"},
            {{"leaf_size", OptionSpec::Type::kInt, "most states in a leaf", 1, 1 << 20, false, {}, "12"},
             {"bounds",
              OptionSpec::Type::kChoice,
