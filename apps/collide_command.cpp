@@ -25,27 +25,17 @@ struct CollideArgs {
 
 int run_collide(const CollideArgs& args, std::ostream& out) {
   const Problem problem = args.problem.load();
-  const std::string name = args.checker.empty() ? problem.default_checker() : args.checker;
-  checkers().at(name);  // an unknown name is an error of --checker, not of its options
+  const std::string name = chosen_checker(problem, args.checker);
   ComponentOptions given = ComponentOptions::parse(args.checker_options, "--checker-option");
   for (const auto& [key, value] : {std::pair{"bv", args.bv}, std::pair{"margin", args.margin}}) {
     if (!value) continue;
     const std::string flag = std::string("--") + key;
     if (given.has(key)) throw InputError("give " + flag + " or --checker-option " + key + "=..., not both");
     given.set(key, *value);
-    try {
-      checker_options(name, ComponentOptions().set(key, *value));
-    } catch (const InputError& e) {
-      throw InputError(flag + ": " + e.what());
-    }
+    resolve_checker_options(name, ComponentOptions().set(key, *value), flag);  // its error names the shorthand
   }
-  CheckerOptions options;
-  try {
-    options = checker_options(name, given);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--checker-option: ") + e.what());
-  }
-  const std::unique_ptr<Checker> checker = problem.make_checker(name, options);
+  const std::unique_ptr<Checker> checker =
+      problem.make_checker(name, resolve_checker_options(name, given, "--checker-option"));
   const StateStore poses = read_states_csv_file(args.poses, parse_space_spec(problem.space()).atoms());
   std::string lines;
   lines.reserve(2 * poses.size());

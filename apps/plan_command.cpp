@@ -125,20 +125,15 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   if (!(options.spacing.value > 0.0) || !std::isfinite(options.spacing.value))
     throw InputError(std::string(args.step ? "--step" : "--res") + ": expected a positive spacing, got " +
                      format_number(options.spacing.value));
-  const std::string checker_name = args.checker.empty() ? problem.default_checker() : args.checker;
-  checkers().at(checker_name);  // an unknown name is an error of --checker, not of its options
+  const std::string checker_name = chosen_checker(problem, args.checker);
   ComponentOptions given_checker_options = ComponentOptions::parse(args.checker_options, "--checker-option");
   if (args.inflate) {
     if (given_checker_options.has("margin"))
       throw InputError("give --inflate or --checker-option margin=..., not both");
     given_checker_options.set("margin", problem_inflation_margin(problem, options.spacing));
   }
-  CheckerOptions checker_options;
-  try {
-    checker_options = nncd::checker_options(checker_name, given_checker_options);
-  } catch (const InputError& e) {
-    throw InputError(std::string("--checker-option: ") + e.what());
-  }
+  const CheckerOptions checker_options =
+      resolve_checker_options(checker_name, given_checker_options, "--checker-option");
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);

@@ -1,9 +1,13 @@
 #pragma once
 // The options every command that works on a problem shares:
-// (--problem FILE.cfg | --scenario SPEC), exactly one.
+// (--problem FILE.cfg | --scenario SPEC), exactly one; and the checker it is
+// checked with (--checker, --checker-option).
 
 #include <string>
+#include <string_view>
 
+#include "nncd/collision/checker.hpp"
+#include "nncd/core/registry.hpp"
 #include "nncd/scenario/problem.hpp"
 
 namespace CLI {
@@ -20,5 +24,14 @@ struct ProblemArgs {
   /// The problem the options name; InputError unless exactly one is given.
   Problem load() const;
 };
+
+/// The checker `--checker` names, or the problem's default when it names
+/// none; an unknown name is an InputError of --checker.
+std::string chosen_checker(const Problem& problem, const std::string& given);
+
+/// `given` checked against the checker's option schema; an error names
+/// `flag` (the argument the values came from).
+CheckerOptions resolve_checker_options(const std::string& checker, const ComponentOptions& given,
+                                       std::string_view flag);
 
 }  // namespace nncd::cli

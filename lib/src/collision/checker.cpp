@@ -37,6 +37,12 @@ BvKind parse_bv_kind(const std::string& text) {
   throw InputError("unknown bounding volume '" + text + "': expected one of " + valid + " (case-insensitive)");
 }
 
+std::vector<std::string> bv_kind_names() {
+  std::vector<std::string> out;
+  for (const auto& [kind, name] : kBvNames) out.emplace_back(name);
+  return out;
+}
+
 std::string bv_kind_name(BvKind kind) {
   for (const auto& [k, name] : kBvNames)
     if (k == kind) return name;

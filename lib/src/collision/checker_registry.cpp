@@ -2,10 +2,10 @@
 #include "nncd/collision/checker_registry.hpp"
 
 #include <limits>
+
 #include "nncd/collision/box_checker.hpp"
 #include "nncd/collision/ccd_checker.hpp"
 #include "nncd/collision/fcl_checker.hpp"
-
 #include "nncd/core/error.hpp"
 
 namespace nncd {
@@ -50,12 +50,10 @@ OptionSpec margin_option() {
           "0"};
 }
 
-std::vector<std::string> bv_names() { return {"OBBRSS", "OBB", "RSS", "AABB", "kIOS"}; }
-
 std::vector<OptionSpec> fcl_options() {
   return {margin_option(),
           {"bv", OptionSpec::Type::kChoice, "bounding volume of every FCL model (OMPL.app: OBBRSS)", 0, 0, false,
-           bv_names(), "OBBRSS"},
+           bv_kind_names(), "OBBRSS"},
           {"clearance_field",
            OptionSpec::Type::kChoice,
            "clear robots far from every obstacle by a distance grid (exact; off: FCL on every check)",

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace nncd {
 
@@ -52,6 +53,9 @@ struct CheckerOptions {
 /// "OBBRSS", "OBB", "RSS", "AABB", "kIOS" (case-insensitive); InputError otherwise.
 BvKind parse_bv_kind(const std::string& text);
 std::string bv_kind_name(BvKind kind);
+
+/// Every BvKind's name, in the order of the enum (the bv option's choices).
+std::vector<std::string> bv_kind_names();
 
 class Checker {
  public:

@@ -1,7 +1,7 @@
 #pragma once
 // The `auto` backend: the structure that answers fastest at the index's
 // size, from a cost model of where a kd-tree starts to pay (docs/DESIGN.md,
-// "NN backends").
+// "Choosing the structure").
 //
 // A kd-tree prunes only once it has split on most coordinates: with n
 // states and leaves of a dozen, it has log2(n / 12) levels, so in d
@@ -65,12 +65,10 @@ class AutoIndex final : public NearestNeighbors {
 
   void build(std::span<const Id> ids) override {
     clear();
-    if (ids.size() >= crossover_) {
-      tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
-      tree_->build(ids);
-    } else {
+    if (ids.size() >= crossover_)
+      build_tree(ids);
+    else
       linear_.build(ids);
-    }
   }
   void insert(Id id) override {
     if (tree_) return tree_->insert(id);
@@ -125,11 +123,14 @@ class AutoIndex final : public NearestNeighbors {
     return query(std::as_const(index));
   }
 
+  void build_tree(std::span<const Id> ids) {
+    tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
+    tree_->build(ids);
+  }
   void grow_tree() {
     std::vector<Id> ids;
     linear_.list(ids);
-    tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
-    tree_->build(ids);
+    build_tree(ids);
     linear_.clear();
   }
 
