@@ -80,7 +80,7 @@ struct LpWithProgress {
 struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = connections().default_entry().info.name, nn = default_nn_backend(), checker,
-                       new_state_check;
+                       new_state_check, neighborhoods;
   std::vector<std::string> nn_options, checker_options;
   long long n = 1000;
   std::optional<long long> iterations;
@@ -119,6 +119,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     if (!tree) throw InputError("--new-state-check applies to " + tree_planners + ", not " + args.planner);
     options.new_state_check = parse_new_state_check(args.new_state_check);
   }
+  if (!args.neighborhoods.empty()) {
+    if (tree) throw InputError("--neighborhoods applies to batch planners, not " + args.planner);
+    options.neighborhoods = parse_batch_neighbors(args.neighborhoods);
+  }
   options.seed = args.seed;
   options.time_limit_s = args.time_limit;
   options.spacing = args.step ? MotionSpacing::step(*args.step) : MotionSpacing::resolution(args.res.value_or(0.01));
@@ -137,7 +141,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);
-  for (const char* query : {tree ? "nearest" : "", options.connection == Connection::kKNearest ? "knn" : "within"})
+  const bool all_pairs = !tree && uses_all_pairs(options.connection, options.neighborhoods);
+  for (const char* query : {tree ? "nearest" : "", options.connection == Connection::kKNearest ? "knn"
+                                                   : all_pairs                                 ? "all_pairs"
+                                                                                               : "within"})
     if (*query != '\0' && !backend.info.has(query))
       throw InputError("--nn " + args.nn + " does not answer " + query + " queries, which " + args.planner +
                        (std::string_view(query) == "nearest" ? "" : " with --connect " + args.connect) + " asks");
@@ -184,6 +191,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["path"] = result.path;
     json["connect"] = connection_name(options.connection);
     if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
+    if (!tree) json["neighborhoods"] = batch_neighbors_name(options.neighborhoods);
     json["nn_backend"] = args.nn;
     json["nn_structure"] = raw->structure();  // what answered at the end (auto: linear or kd_tree)
     json["checker"] = checker_name;
@@ -225,6 +233,9 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--new-state-check", args->new_state_check,
                   "tree planners: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
                   "or separate (a CD call on it before LP-A)");
+  cmd->add_option("--neighborhoods", args->neighborhoods,
+                  "batch planners' R-NN neighbourhoods: all-pairs (default: one AP call, the index's self-join) "
+                  "or per-vertex (one R-NN query per vertex, as OMPL's planners)");
   cmd->add_option("--nn", args->nn, "NN backend (default " + default_nn_backend() + "):\n" + nn_backends().help());
   cmd->add_option("--nn-option", args->nn_options, "an NN backend option as key=value (repeatable; see --nn)");
   cmd->add_option("--checker", args->checker,

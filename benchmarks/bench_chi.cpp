@@ -9,15 +9,18 @@
 // ompl_RRTstar, lbt_rrt / ompl_LBTRRT, fmt_star / ompl_FMT; mplb has no
 // OMPL peer. And OMPL against OMPL on nncd's backend: ompl_PRMstar_nncd /
 // ompl_PRMstar and ompl_RRTstar_nncd / ompl_RRTstar, the same planner, budget
-// and problem with its default GNAT swapped for nncd's kd_tree by
+// and problem with its default GNAT swapped for nncd's default backend (auto) by
 // nncd::use_nncd_nearest_neighbors (docs/PERFORMANCE.md); on the mesh
 // problems, ompl_RRTstar_nncd_cd / ompl_RRTstar, the same with FCL swapped
-// for nncd's checker. n is the number of samples (batch planners) or iterations
+// for nncd's checker. And each batch planner against itself with one R-NN
+// query per vertex instead of its one AP call: <planner> /
+// <planner>_per_vertex (compare nn_total_s: tools/bench_ratios.py --metric
+// nn_total_s). n is the number of samples (batch planners) or iterations
 // (RRT*, LBT-RRT); sizes 1000 (in ci/test's bench-smoke) and 10000 (the
 // measured size, left out of the smoke by its /n:<d>0000 rule). Scenarios:
 // the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2) and grid3d
 // (MPLB's, nncd only). Every nncd planner: R-NN (Eq. 1, eta = 1), the
-// kd_tree index, the problem's default checker, seed 1.
+// default index (auto), the problem's default checker, seed 1.
 //
 // One iteration is one whole planner run on a fresh store, index, profiler
 // (nncd) or a fresh SpaceInformation, problem definition and planner (OMPL);
@@ -54,8 +57,8 @@
 //  * CD on mesh scenes: nncd's FCL checker against FCL called the way
 //    OMPL.app calls it (peers/omplapp_fcl.hpp); the hypercube uses nncd's
 //    analytic checker on both sides (the same data, the same code);
-//  * NN: nncd's kd_tree against OMPL's default, GNAT (what SelfConfig picks;
-//    the *_nncd peers run OMPL's planner on nncd's kd_tree);
+//  * NN: nncd's default backend (auto) against OMPL's default, GNAT (what SelfConfig picks;
+//    the *_nncd peers run OMPL's planner on nncd's);
 //  * connection: nncd's R-NN with Eq. 1's radius; OMPL's PRM*, LazyPRM*,
 //    RRT*, LBT-RRT and FMT* use their default k-nearest rules;
 //  * graph search is timed (graph_s) on the nncd side only: OMPL's planners
@@ -220,9 +223,11 @@ peers::RunOutcome run_nncd_once(const Planner& planner, const S& space, ChiWorkl
 }
 
 template <class Planner>
-void run_nncd(benchmark::State& state, const Planner& planner, const std::string& spec, std::size_t n) {
+void run_nncd(benchmark::State& state, const Planner& planner, const std::string& spec, std::size_t n,
+              BatchNeighbors neighborhoods = PlannerOptions{}.neighborhoods) {
   ChiWorkload& w = chi_workload(spec);
-  const PlannerOptions options = nncd_options(n);
+  PlannerOptions options = nncd_options(n);
+  options.neighborhoods = neighborhoods;
   const bool must_solve = std::find(kMustSolve.begin(), kMustSolve.end(), spec) != kMustSolve.end();
   with_problem_space(w.problem, [&](const auto& space) {
     for (auto _ : state) {
@@ -272,6 +277,14 @@ const bool registered = [] {
       std::apply(
           [&](const auto&... planner) {
             (add_chi(planner.name, spec, n, [=](benchmark::State& s) { run_nncd(s, planner, spec, n); }), ...);
+            // Batch planners with n R-NN queries instead of one AP call.
+            (
+                [&] {
+                  if (planner.info().has("batch"))
+                    add_chi(std::string(planner.name).append("_per_vertex"), spec, n,
+                            [=](benchmark::State& s) { run_nncd(s, planner, spec, n, BatchNeighbors::kPerVertex); });
+                }(),
+                ...);
           },
           kNncdPlanners);
     for (const std::string& spec : kPeerScenarios)

@@ -87,6 +87,9 @@ target_link_libraries(test_planner_rrt PRIVATE nncd::planner nncd::scenario nncd
 nncd_test(test_planner_fmt test_planner_fmt.cpp)
 target_link_libraries(test_planner_fmt PRIVATE nncd::planner nncd::scenario nncd::nn_factory)
 
+nncd_test(test_planner_batch_neighbors test_planner_batch_neighbors.cpp)
+target_link_libraries(test_planner_batch_neighbors PRIVATE nncd::planner nncd::scenario nncd::nn_factory nncd::profile)
+
 nncd_test(test_profile test_profile.cpp)
 target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)
 

@@ -359,20 +359,22 @@ TEST(CliPlan, PrintsTheDocumentedJson) {
   EXPECT_GT(json["cost"].get<double>(), std::sqrt(2.0) - 1e-9);  // no shorter than the straight line
   EXPECT_EQ(json["path"].front(), nlohmann::json::parse("[0.0, 0.0]"));
   EXPECT_EQ(json["path"].back(), nlohmann::json::parse("[1.0, 1.0]"));
-  for (const char* key : {"nn", "knn", "rnn", "cd", "lp", "cd_in_lp", "graph", "other", "total"})
+  for (const char* key : {"nn", "knn", "rnn", "ap", "nn_total", "cd", "lp", "cd_in_lp", "graph", "other", "total"})
     EXPECT_GE(json["time_s"][key].get<double>(), 0.0) << key;
   const auto& counts = json["counts"];
-  // sPRM*: one CD per sample (+ start and goal) outside LP, one R-NN query per vertex.
+  // sPRM*: one CD per sample (+ start and goal) outside LP, one AP call.
   EXPECT_EQ(counts["cd"].get<long>() - counts["cd_in_lp"].get<long>(), 502);
-  EXPECT_EQ(counts["rnn"], json["vertices"]);
+  EXPECT_EQ(counts["ap"], 1);
+  EXPECT_EQ(counts["rnn"], 0);
+  EXPECT_EQ(json["neighborhoods"], "all-pairs");
   EXPECT_GT(counts["lp"].get<long>(), 0);
   EXPECT_GT(json["radius"].get<double>(), 0.0);
   EXPECT_GT(json["clock_overhead_ns"].get<double>(), 0.0);
-  EXPECT_NEAR(
-      json["chi"].get<double>(),
-      (json["time_s"]["nn"].get<double>() + json["time_s"]["knn"].get<double>() + json["time_s"]["rnn"].get<double>()) /
-          json["time_s"]["cd"].get<double>(),
-      1e-9);
+  const auto& t = json["time_s"];
+  EXPECT_NEAR(t["nn_total"].get<double>(),
+              t["nn"].get<double>() + t["knn"].get<double>() + t["rnn"].get<double>() + t["ap"].get<double>(), 1e-12);
+  EXPECT_GT(t["ap"].get<double>(), 0.0);
+  EXPECT_NEAR(json["chi"].get<double>(), t["nn_total"].get<double>() / t["cd"].get<double>(), 1e-9);
 
   const CliResult lazy = run(
       {"plan", "--planner", "lazy_sprm_star", "--scenario", "hypercube:d=2,mu=0.25", "--n", "500", "--connect", "knn"});
@@ -439,6 +441,38 @@ TEST(CliPlan, NewStateCheckIsRecordedAndCountedAsOmpl) {
   EXPECT_EQ(runs["in-motion"]["cost"], runs["separate"]["cost"]);
 }
 
+// Batch planners: one AP call by default, n R-NN queries with
+// --neighborhoods per-vertex; the same roadmap either way.
+TEST(CliPlan, NeighborhoodsAreOneApCallOrOneQueryPerVertex) {
+  for (const char* planner : {"sprm_star", "lazy_sprm_star", "fmt_star", "mplb"}) {
+    SCOPED_TRACE(planner);
+    std::map<std::string, nlohmann::json> runs;
+    for (const char* how : {"", "all-pairs", "per-vertex"}) {
+      std::vector<std::string> args = {"plan", "--planner", planner, "--scenario", "hypercube:d=4,mu=0.25",
+                                       "--n",  "600"};
+      if (*how) args.insert(args.end(), {"--neighborhoods", how});
+      const CliResult r = run(args);
+      ASSERT_EQ(r.code, 0) << r.err;
+      runs[how] = nlohmann::json::parse(r.out);
+    }
+    EXPECT_EQ(runs[""]["neighborhoods"], "all-pairs");
+    EXPECT_EQ(runs["per-vertex"]["neighborhoods"], "per-vertex");
+    const auto& ap = runs["all-pairs"]["counts"];
+    const auto& per_vertex = runs["per-vertex"]["counts"];
+    EXPECT_GE(ap["ap"].get<long>(), 1);
+    EXPECT_EQ(ap["rnn"].get<long>(), 0);
+    EXPECT_EQ(per_vertex["ap"].get<long>(), 0);
+    EXPECT_GT(per_vertex["rnn"].get<long>(), 0);
+    EXPECT_EQ(ap["lp"], per_vertex["lp"]);
+    EXPECT_EQ(ap["cd"], per_vertex["cd"]);
+    EXPECT_EQ(runs["all-pairs"]["path"], runs["per-vertex"]["path"]);
+    EXPECT_EQ(runs["all-pairs"]["edges"], runs["per-vertex"]["edges"]);
+  }
+  const CliResult r = run({"plan", "--planner", "rrt_star", "--scenario", "hypercube:d=4,mu=0.25", "--n", "100"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("neighborhoods"));
+}
+
 TEST(CliPlan, BadArgumentsExitTwo) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"plan", "--planner", "prm", "--scenario", "grid3d"}, "'prm' is not available"},
@@ -456,6 +490,10 @@ TEST(CliPlan, BadArgumentsExitTwo) {
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--new-state-check", "separate"},
        "rrt_star and lbt_rrt"},
       {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--new-state-check", "before"}, "'before'"},
+      {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--neighborhoods", "per-vertex"},
+       "--neighborhoods applies to batch planners, not rrt_star"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--neighborhoods", "ap"},
+       "unknown neighbourhood query 'ap': expected all-pairs or per-vertex"},
       {{"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=4", "--checker", "box"},
        "checker box does not check the hypercube (expected: hypercube)"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "hypercube"},

@@ -73,6 +73,7 @@ class RecordingIndex final : public NearestNeighbors {
     inner_.build(ids);
     builds.push_back(ids.size());
     queried.emplace_back();
+    all_pairs.push_back(0);
   }
   void insert(Id id) override { inner_.insert(id); }
   bool remove(Id id) override { return inner_.remove(id); }
@@ -86,10 +87,16 @@ class RecordingIndex final : public NearestNeighbors {
     record(q);
     inner_.within(q, r, out);
   }
+  void all_pairs_within(double r, std::vector<NeighborPair>& out) const override {
+    EXPECT_FALSE(all_pairs.empty()) << "AP before build";
+    if (!all_pairs.empty()) ++all_pairs.back();
+    inner_.all_pairs_within(r, out);
+  }
   void list(std::vector<Id>& out) const override { inner_.list(out); }
 
   std::vector<std::size_t> builds;
   mutable std::vector<std::vector<Id>> queried;  // per build: the ids queried, in order
+  mutable std::vector<int> all_pairs;            // per build: AP calls
 
  private:
   void record(const double* q) const {
@@ -108,6 +115,7 @@ struct PlanRun {
   std::vector<std::vector<double>> states;  // the store after the run
   std::vector<std::size_t> builds;
   std::vector<std::vector<Id>> nn_queried;
+  std::vector<int> nn_all_pairs;  // per build
   int graph_calls = 0;
 };
 
@@ -146,6 +154,7 @@ PlanRun run_planner(Planner planner, const Problem& problem, const PlannerOption
     run.lp_answers = lp.answers;
     run.builds = nn.builds;
     run.nn_queried = nn.queried;
+    run.nn_all_pairs = nn.all_pairs;
     for (std::size_t i = 0; i < store.size(); ++i)
       run.states.emplace_back(store[static_cast<Id>(i)], store[static_cast<Id>(i)] + store.state_size());
     return run;
@@ -333,27 +342,37 @@ void expect_fmt_lp_structure(const PlanRun& run, EdgeFn&& edge) {
 // ---- counts: FMT* ------------------------------------------------------------
 
 TEST(FmtStar, CdOncePerSampleNeighbourhoodsOnceLpOnRggEdges) {
-  const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
-  const PlannerOptions options = options_for(800, Connection::kRadius, 3);
-  const PlanRun run = run_planner(Planner::kFmt, problem, options);
-  ASSERT_TRUE(run.result.solved);
-  EXPECT_EQ(run.cd_calls, options.samples + 2);
-  ASSERT_EQ(run.builds, (std::vector<std::size_t>{run.states.size()}));
-  // Each vertex's neighbourhood at most once.
-  const std::vector<Id>& queried = run.nn_queried.front();
-  EXPECT_EQ(std::set<Id>(queried.begin(), queried.end()).size(), queried.size());
-  EXPECT_LE(queried.size(), run.states.size());
-  EXPECT_EQ(run.graph_calls, 0);
-  const Adjacency g = rgg(run.states, run.result.radius);
-  expect_fmt_lp_structure(run, [&](Id y, Id x) {
-    return std::any_of(g[y].begin(), g[y].end(), [&](const auto& a) { return a.first == x; });
-  });
-  // O(n) LP calls (Janson et al., Lemma C.2), far fewer than the RGG's edges.
-  std::size_t rgg_edges = 0;
-  for (const auto& a : g) rgg_edges += a.size();
-  rgg_edges /= 2;
-  EXPECT_LE(run.lp_asked.size(), 2 * run.states.size());
-  EXPECT_LT(run.lp_asked.size() * 5, rgg_edges);
+  for (BatchNeighbors how : {BatchNeighbors::kAllPairs, BatchNeighbors::kPerVertex}) {
+    SCOPED_TRACE(batch_neighbors_name(how));
+    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
+    PlannerOptions options = options_for(800, Connection::kRadius, 3);
+    options.neighborhoods = how;
+    const PlanRun run = run_planner(Planner::kFmt, problem, options);
+    ASSERT_TRUE(run.result.solved);
+    EXPECT_EQ(run.cd_calls, options.samples + 2);
+    ASSERT_EQ(run.builds, (std::vector<std::size_t>{run.states.size()}));
+    // One AP call, or each vertex's neighbourhood at most once.
+    const std::vector<Id>& queried = run.nn_queried.front();
+    EXPECT_EQ(run.nn_all_pairs.front(), how == BatchNeighbors::kAllPairs ? 1 : 0);
+    if (how == BatchNeighbors::kAllPairs) {
+      EXPECT_TRUE(queried.empty());
+    } else {
+      EXPECT_EQ(std::set<Id>(queried.begin(), queried.end()).size(), queried.size());
+      EXPECT_GT(queried.size(), run.states.size() / 4);
+      EXPECT_LE(queried.size(), run.states.size());
+    }
+    EXPECT_EQ(run.graph_calls, 0);
+    const Adjacency g = rgg(run.states, run.result.radius);
+    expect_fmt_lp_structure(run, [&](Id y, Id x) {
+      return std::any_of(g[y].begin(), g[y].end(), [&](const auto& a) { return a.first == x; });
+    });
+    // O(n) LP calls (Janson et al., Lemma C.2), far fewer than the RGG's edges.
+    std::size_t rgg_edges = 0;
+    for (const auto& a : g) rgg_edges += a.size();
+    rgg_edges /= 2;
+    EXPECT_LE(run.lp_asked.size(), 2 * run.states.size());
+    EXPECT_LT(run.lp_asked.size() * 5, rgg_edges);
+  }
 }
 
 TEST(FmtStar, KNearestParentsAreAmongTheVertexsOwnKNearest) {
@@ -427,34 +446,39 @@ TEST(Mplb, BatchScheduleDoublesUpToN) {
 }
 
 TEST(Mplb, CdOncePerSampleNnOncePerVertexPerBatchLpPairsOnce) {
-  const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
-  const PlannerOptions options = options_for(800, Connection::kRadius, 3);
-  const PlanRun run = run_planner(Planner::kMplb, problem, options);
-  ASSERT_TRUE(run.result.solved);
-  EXPECT_EQ(run.cd_calls, options.samples + 2);
-  const std::vector<std::size_t> sizes = mplb_batch_sizes(options.samples);
-  ASSERT_EQ(run.builds.size(), sizes.size());
-  EXPECT_EQ(run.graph_calls, static_cast<int>(sizes.size()));  // one lower-bound search per batch
-  EXPECT_EQ(run.builds.back(), run.states.size());
-  for (std::size_t b = 0; b < run.builds.size(); ++b) {
-    SCOPED_TRACE(b);
-    if (b > 0) {
-      EXPECT_GT(run.builds[b], run.builds[b - 1]);
+  for (BatchNeighbors how : {BatchNeighbors::kAllPairs, BatchNeighbors::kPerVertex}) {
+    SCOPED_TRACE(batch_neighbors_name(how));
+    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
+    PlannerOptions options = options_for(800, Connection::kRadius, 3);
+    options.neighborhoods = how;
+    const PlanRun run = run_planner(Planner::kMplb, problem, options);
+    ASSERT_TRUE(run.result.solved);
+    EXPECT_EQ(run.cd_calls, options.samples + 2);
+    const std::vector<std::size_t> sizes = mplb_batch_sizes(options.samples);
+    ASSERT_EQ(run.builds.size(), sizes.size());
+    EXPECT_EQ(run.graph_calls, static_cast<int>(sizes.size()));  // one lower-bound search per batch
+    EXPECT_EQ(run.builds.back(), run.states.size());
+    for (std::size_t b = 0; b < run.builds.size(); ++b) {
+      SCOPED_TRACE(b);
+      if (b > 0) {
+        EXPECT_GT(run.builds[b], run.builds[b - 1]);
+      }
+      // One AP call, or every vertex of the prefix once, in vertex order.
+      std::vector<Id> expected(how == BatchNeighbors::kAllPairs ? 0 : run.builds[b]);
+      for (Id v = 0; v < expected.size(); ++v) expected[v] = v;
+      EXPECT_EQ(run.nn_queried[b], expected);
+      EXPECT_EQ(run.nn_all_pairs[b], how == BatchNeighbors::kAllPairs ? 1 : 0);
     }
-    // Every vertex of the prefix, once, in vertex order.
-    std::vector<Id> expected(run.builds[b]);
-    for (Id v = 0; v < expected.size(); ++v) expected[v] = v;
-    EXPECT_EQ(run.nn_queried[b], expected);
+    // Across all batches each (y, x) once; each a pair of the RGG of some batch.
+    const std::set<std::array<Id, 2>> distinct(run.lp_asked.begin(), run.lp_asked.end());
+    EXPECT_EQ(distinct.size(), run.lp_asked.size());
+    // The first batch has the largest radius: no pair is longer.
+    const RealVector space(4);
+    const double r_first = connection_radius(space.atoms(), static_cast<double>(run.builds.front()), 1.0).r_n;
+    for (const auto& [y, x] : run.lp_asked) EXPECT_LE(dist_l2(run.states[y], run.states[x]), r_first);
+    EXPECT_LT(run.lp_asked.size(), 2 * run.states.size());
+    EXPECT_EQ(run.result.vertices, run.states.size());
   }
-  // Across all batches each (y, x) once; each a pair of the RGG of some batch.
-  const std::set<std::array<Id, 2>> distinct(run.lp_asked.begin(), run.lp_asked.end());
-  EXPECT_EQ(distinct.size(), run.lp_asked.size());
-  // The first batch has the largest radius: no pair is longer.
-  const RealVector space(4);
-  const double r_first = connection_radius(space.atoms(), static_cast<double>(run.builds.front()), 1.0).r_n;
-  for (const auto& [y, x] : run.lp_asked) EXPECT_LE(dist_l2(run.states[y], run.states[x]), r_first);
-  EXPECT_LT(run.lp_asked.size(), 2 * run.states.size());
-  EXPECT_EQ(run.result.vertices, run.states.size());
 }
 
 // h is exactly the shortest distance to the goal in the RGG (checked with
@@ -509,7 +533,7 @@ TEST(Mplb, KNearestGraphIsTheSymmetricClosure) {
   ConnectionRule rule;
   rule.connection = Connection::kKNearest;
   rule.k = 4;
-  FmtNeighborhoods near(*nn, vertices, rule);
+  FmtNeighborhoods near(*nn, vertices, rule, BatchNeighbors::kAllPairs);  // K-NN: per vertex anyway
   mplb_detail::query_all(near, vertices.count, Deadline(0));
   EXPECT_EQ(near.queries(), vertices.count);
   const FmtGraph g = mplb_detail::closure(near, vertices.count);

@@ -16,6 +16,10 @@ same moment.
 With --best, each group shows only the fastest of the listed variants.
 With --counters, each row also shows those counters' medians over the
 repetitions, the variant's then the peer's (e.g. chi for the Chi family).
+With --metric C, the ratios are of counter C, in seconds, instead of the
+real time (e.g. nn_total_s, a Chi run's T_NN):
+
+  tools/bench_ratios.py results/chi.json --peer sprm_star_per_vertex --variants sprm_star --metric nn_total_s
 """
 import argparse
 import json
@@ -29,7 +33,7 @@ from collections import defaultdict
 VARIANT_FIELD = {"CD": 2, "LP": 2, "CDSetup": 2}
 
 
-def load(path, counter_names=()):
+def load(path, counter_names=(), metric=None):
     runs = json.load(open(path))["benchmarks"]
     times = defaultdict(list)
     by_rep = defaultdict(dict)  # name -> repetition index -> time
@@ -39,9 +43,12 @@ def load(path, counter_names=()):
         if b.get("run_type") == "aggregate" or b.get("error_occurred"):
             continue
         name = b.get("run_name", b["name"])
-        times[name].append(b["real_time"])
-        by_rep[name][b.get("repetition_index", len(by_rep[name]))] = b["real_time"]
-        units[name] = b.get("time_unit", "ns")
+        if metric is not None and metric not in b:
+            continue
+        value = b["real_time"] if metric is None else b[metric]
+        times[name].append(value)
+        by_rep[name][b.get("repetition_index", len(by_rep[name]))] = value
+        units[name] = b.get("time_unit", "ns") if metric is None else "s"
         for c in counter_names:
             if c in b:
                 counters[name][c].append(b[c])
@@ -70,10 +77,11 @@ def main():
     ap.add_argument("--variants", default="", help="comma-separated variants to show (default: all)")
     ap.add_argument("--best", default="", help="comma-separated variants: show only the fastest per group")
     ap.add_argument("--counters", default="", help="comma-separated counters to show for variant and peer")
+    ap.add_argument("--metric", default=None, help="a counter in seconds to compare instead of the real time")
     ap.add_argument("--markdown", action="store_true")
     args = ap.parse_args()
     counter_names = [c for c in args.counters.split(",") if c]
-    median, reps, counters = load(args.json, counter_names)
+    median, reps, counters = load(args.json, counter_names, args.metric)
     groups = defaultdict(dict)
     for name, t in median.items():
         parts = name.split("/")

@@ -81,6 +81,13 @@ def plan(planner, scenario, n, *extra):
     return ["plan", "--planner", planner, "--scenario", scenario, "--n", str(n), *map(str, extra)]
 
 
+# The paper's batch planners query one R-NN per vertex (its footnote: "AP can
+# be replaced by a series of n R-NN queries"; Table 2's #R-NN ~ 2n for MPLB),
+# so its experiments run them so; nncd's default, one AP call, is measured in
+# the NN-backend section and in bench (Chi/<planner>_per_vertex).
+PAPER_BATCH = ("--neighborhoods", "per-vertex")
+
+
 def point_key(point):
     return ",".join(f"{k}={v}" for k, v in point.items())
 
@@ -100,7 +107,7 @@ def mplb_grid3d(mode):
     # from ~1,700 valid samples, and its LP counts are the paper's order.
     ns = [5000, 10000, 20000, 40000, 80000] if mode == "quick" else [20000, 40000, 80000, 160000]
     scenario = "grid3d:cells=2"
-    return [({"samples": n}, plan("mplb", scenario, n), f"mplb_grid3d {scenario} samples={n}", "nncd_mplb",
+    return [({"samples": n}, plan("mplb", scenario, n, *PAPER_BATCH), f"mplb_grid3d {scenario} samples={n}", "nncd_mplb",
              n / 2300) for n in ns]
 
 
@@ -145,7 +152,7 @@ def sprm_star_hypercube(mode):
                 samples = round(n / (1 - mu))
                 est = (samples / 5000) ** 2 * (0.3 + 0.1 * d if connect == "rnn" else 0.2)
                 out.append(({"connect": connect, "mu": mu, "d": d, "n": n},
-                            plan("sprm_star", scenario, samples, "--connect", connect),
+                            plan("sprm_star", scenario, samples, "--connect", connect, *PAPER_BATCH),
                             f"sprm_star_hypercube {scenario} n={n}", f"nncd_sprm_star_{connect}", est))
     return out
 
@@ -190,7 +197,7 @@ def lazy_sprm_star_cost(mode):
         for connect in ("rnn", "rnn-heuristic", "knn"):
             for n in ns:
                 out.append(({"scenario": scenario, "connect": connect, "n": n},
-                            plan("lazy_sprm_star", scenario, n, "--connect", connect),
+                            plan("lazy_sprm_star", scenario, n, "--connect", connect, *PAPER_BATCH),
                             f"lazy_sprm_star_cost {scenario} n={n}", f"nncd_lazy_sprm_star_{connect}",
                             n / 4000 * 2))
     return out

@@ -116,7 +116,7 @@ def plan(planner, problem=None, scenario=None, **options):
     JSON object `nncd plan` prints) as a dict. Give `problem` (a .cfg file)
     or `scenario` (a spec); the other options are `nncd plan`'s, named with
     '_' for '-': n, iterations, connect, eta, res, step, range, nn, checker,
-    seed, inflate (True), time_limit, new_state_check."""
+    seed, inflate (True), time_limit, new_state_check, neighborhoods."""
     args = ["plan", "--planner", planner]
     if problem is not None:
         args += ["--problem", str(problem)]

@@ -60,11 +60,12 @@ def str_sort(x):
     return (0, x, "") if isinstance(x, (int, float)) else (1, 0, str(x))
 
 
-# The quantities of one run. T_NN = nearest + k-NN + R-NN (chi's numerator);
-# T_CD = every CD call, inside LP or not (chi's denominator).
+# The quantities of one run. T_NN = nearest + k-NN + R-NN + all pairs (chi's
+# numerator; the record's nn_total); T_CD = every CD call, inside LP or not
+# (chi's denominator).
 def t_nn(r):
     t = r["time_s"]
-    return t["nn"] + t["knn"] + t["rnn"]
+    return t["nn"] + t["knn"] + t["rnn"] + t.get("ap", 0.0)
 
 
 def chi(r):
@@ -90,7 +91,7 @@ def mean_vertices(p):
 # Fig. 1 / Fig. 5: the total split into parts that add up to it (profile.hpp:
 # other = total - NN - CD - graph - (LP - CD in LP)).
 BREAKDOWN = [
-    ("NN (nearest, k-NN, R-NN)", "#1f77b4", t_nn),
+    ("NN (nearest, k-NN, R-NN, AP)", "#1f77b4", t_nn),
     ("CD outside LP", "#d62728", lambda r: r["time_s"]["cd"] - r["time_s"]["cd_in_lp"]),
     ("CD inside LP", "#ff9896", lambda r: r["time_s"]["cd_in_lp"]),
     ("LP's own work (interpolation)", "#ffbb78", lambda r: max(r["time_s"]["lp"] - r["time_s"]["cd_in_lp"], 0.0)),

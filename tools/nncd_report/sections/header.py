@@ -72,8 +72,10 @@ def section_header(header, study, runs_path):
                      f"load {fmt(sm.get('load_at_start'), 3)}.")
     timing = (
         "How time is split (apps/plan_command.cpp, lib/include/nncd/profile/profile.hpp): `total` is the planner's "
-        "wall time; `nn`, `knn`, `rnn` are nearest (with index build/insert), k-nearest and radius queries, and "
-        "T_NN is their sum; `cd` is every CD call, those inside LP included, and is T_CD; `cd_in_lp` is the part "
+        "wall time; `nn`, `knn`, `rnn`, `ap` are nearest (with index build/insert), k-nearest, radius and "
+        "all-pairs queries, and T_NN is their sum; the batch planners of the paper's experiments ask one radius "
+        "query per vertex (`--neighborhoods per-vertex`, as the paper's Table 2 counts them), the NN-backend "
+        "section's use nncd's default, one all-pairs call; `cd` is every CD call, those inside LP included, and is T_CD; `cd_in_lp` is the part "
         "of `cd` made inside LP; `lp` is every LP call including its CD calls, so `lp - cd_in_lp` is LP's own work "
         "(interpolation), outside T_CD; `graph` is graph search; `other` = total - T_NN - T_CD - graph - "
         "(lp - cd_in_lp). chi = T_NN / T_CD, as the paper (which counts CD inside LP as CD time). Times have the "

@@ -16,14 +16,20 @@
 //    R-NN: r_n of Eq. 1 (mu = options.free_measure or the space's measure);
 //    with the heuristic, when Sec. 5.3 applies, the projected ball of
 //    radius r_X1(n) in X1. K-NN: k = min(k_n(d, n), n - 1) nearest others.
-//  * Candidate edges. Each vertex is queried once, in vertex order; an edge
-//    {u, v} found from both ends (always, for R-NN on an exact index) is
-//    reported once, oriented u < v, at the first query that finds it. Its
-//    cost is the distance the index reports (the true distance). K-NN edges
-//    are the symmetric closure (v in knn(u) or u in knn(v)).
+//  * Candidate edges. R-NN with options.neighborhoods = all-pairs (the
+//    default): one AP call, nn.all_pairs_within() at the rule's query
+//    radius (filtered by the projection under the heuristic; batch_pairs()),
+//    the paper's "one AP call" of a batch planner. Otherwise (K-NN, or
+//    per-vertex) each vertex is queried once, in vertex order. Either way
+//    an edge {u, v} is reported once, oriented u < v, in the same order: by
+//    u, then as u's query sorts its neighbours (distance, then id), so both
+//    ways give the same roadmap on an exact index. Its cost is the distance
+//    the index reports (the true distance). K-NN edges are the symmetric
+//    closure (v in knn(u) or u in knn(v)).
 //  * Time limit: sampling stops when it passes (checked every 64 samples),
 //    and so does connecting (checked per vertex); what was built is kept.
-//    Indexing the samples (one build()) is not interrupted.
+//    Indexing the samples (one build()) and the AP call are not
+//    interrupted.
 
 #include <algorithm>
 #include <cstdint>
@@ -126,10 +132,50 @@ std::optional<BatchRoadmap> start_batch_roadmap(const S& space, const std::vecto
   return roadmap;
 }
 
+/// A candidate edge {u, v}, u < v, and its cost (the true distance).
+struct BatchPair {
+  VertexId u, v;
+  double cost;
+};
+
+/// Whether a batch's neighbourhoods under `connection` come from one AP call.
+inline bool uses_all_pairs(Connection connection, BatchNeighbors how) {
+  return how == BatchNeighbors::kAllPairs && connection != Connection::kKNearest;
+}
+
+/// Every R-NN pair of the batch's vertices under `rule` (not K-NN) from one
+/// nn.all_pairs_within() call (`nn` holds exactly the batch's ids), in the
+/// order per-vertex queries report them: by u, then distance, then v.
+inline std::vector<BatchPair> batch_pairs(const NearestNeighbors& nn, const BatchVertices& vertices,
+                                          const ConnectionRule& rule) {
+  std::vector<NeighborPair> found;
+  nn.all_pairs_within(rule.query_radius, found);
+  std::vector<BatchPair> out;
+  out.reserve(found.size());
+  for (const NeighborPair& p : found) {
+    if (rule.projection != nullptr && rule.projection->distance(nn.store()[p.i], nn.store()[p.j]) > rule.radius)
+      continue;
+    out.push_back({static_cast<VertexId>(p.i - vertices.base), static_cast<VertexId>(p.j - vertices.base), p.distance});
+  }
+  std::sort(out.begin(), out.end(), [](const BatchPair& a, const BatchPair& b) {
+    return a.u != b.u ? a.u < b.u : a.cost != b.cost ? a.cost < b.cost : a.v < b.v;
+  });
+  return out;
+}
+
 /// Calls edge(u, v, cost), u < v, once for every candidate edge.
 template <class EdgeFn>
 void for_each_candidate_edge(const NearestNeighbors& nn, const StateStore& store, const BatchVertices& vertices,
-                             const ConnectionRule& rule, const Deadline& deadline, EdgeFn&& edge) {
+                             const ConnectionRule& rule, BatchNeighbors how, const Deadline& deadline, EdgeFn&& edge) {
+  if (uses_all_pairs(rule.connection, how)) {
+    if (deadline.passed()) return;
+    const std::vector<BatchPair> pairs = batch_pairs(nn, vertices, rule);
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      if (i > 0 && pairs[i].u != pairs[i - 1].u && deadline.passed()) return;  // per vertex, as below
+      edge(pairs[i].u, pairs[i].v, pairs[i].cost);
+    }
+    return;
+  }
   const std::size_t n = vertices.count;
   // earlier[v]: the vertices u < v whose query already reported {u, v}, in
   // increasing order (queries run in vertex order), for the dedupe.

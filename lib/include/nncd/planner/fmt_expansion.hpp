@@ -35,7 +35,8 @@
 // Neighbourhoods come from a class with `std::span<const FmtArc> of(v)`:
 // FmtNeighborhoods queries the index on first need and caches (FMT* and
 // OMPL's saveNeighborhood), so each vertex's neighbourhood is queried at
-// most once; MPLB passes them all queried up front (R-NN) or their
+// most once, or, for R-NN by default, makes one AP call for all of them at
+// the first need; MPLB passes them all queried up front (R-NN) or their
 // symmetric closure (K-NN, mplb.hpp). The spans must stay valid while other
 // vertices' neighbourhoods are computed.
 //
@@ -66,34 +67,61 @@ struct FmtArc {
 };
 
 /// Each vertex's neighbourhood under `rule`, queried on first need and
-/// cached. R-NN: every other vertex within the rule (symmetric). K-NN: the
-/// vertex's own rule.k nearest others, as OMPL's FMT with nearestK, so the
-/// relation is directed: z offers x when x is among z's k nearest, and x
-/// picks its parent among its own k nearest.
+/// cached. R-NN: every other vertex within the rule (symmetric); with
+/// BatchNeighbors::kAllPairs the first need makes one AP call for every
+/// vertex (batch_pairs()), otherwise one R-NN query per vertex asked for.
+/// K-NN: the vertex's own rule.k nearest others, as OMPL's FMT with
+/// nearestK, so the relation is directed: z offers x when x is among z's k
+/// nearest, and x picks its parent among its own k nearest. Either R-NN way
+/// gives each list in the order of the vertex's own query (distance, then
+/// id).
 class FmtNeighborhoods {
  public:
   /// `nn` holds exactly the ids of `vertices` and outlives this.
-  FmtNeighborhoods(const NearestNeighbors& nn, const BatchVertices& vertices, const ConnectionRule& rule)
-      : nn_(nn), base_(vertices.base), rule_(rule), arcs_(vertices.count), known_(vertices.count, 0) {}
+  FmtNeighborhoods(const NearestNeighbors& nn, const BatchVertices& vertices, const ConnectionRule& rule,
+                   BatchNeighbors how)
+      : nn_(nn),
+        vertices_(vertices),
+        rule_(rule),
+        all_pairs_(uses_all_pairs(rule.connection, how)),
+        arcs_(vertices.count),
+        known_(vertices.count, 0) {}
 
   std::span<const FmtArc> of(VertexId v) {
-    if (!known_[v]) compute(v);
+    if (!known_[v]) all_pairs_ ? compute_all() : compute(v);
     return arcs_[v];
   }
 
-  /// NN queries made (one per vertex whose neighbourhood was asked for).
+  /// NN calls made: one per vertex whose neighbourhood was asked for, or
+  /// the one AP call.
   std::size_t queries() const { return queries_; }
 
  private:
+  void compute_all() {
+    ++queries_;
+    std::vector<std::size_t> degree(arcs_.size(), 0);
+    const std::vector<BatchPair> pairs = batch_pairs(nn_, vertices_, rule_);
+    for (const BatchPair& p : pairs) ++degree[p.u], ++degree[p.v];
+    for (std::size_t v = 0; v < arcs_.size(); ++v) arcs_[v].reserve(degree[v]);
+    for (const BatchPair& p : pairs) {
+      arcs_[p.u].push_back({p.v, p.cost});
+      arcs_[p.v].push_back({p.u, p.cost});
+    }
+    for (std::vector<FmtArc>& list : arcs_)
+      std::sort(list.begin(), list.end(),
+                [](const FmtArc& a, const FmtArc& b) { return a.cost != b.cost ? a.cost < b.cost : a.to < b.to; });
+    std::fill(known_.begin(), known_.end(), 1);
+  }
+
   void compute(VertexId v) {
     known_[v] = 1;
     ++queries_;
-    connection_neighbors(nn_, nn_.store()[base_ + v], rule_, scratch_, 1);  // + 1: v itself (K-NN)
+    connection_neighbors(nn_, nn_.store()[vertices_.base + v], rule_, scratch_, 1);  // + 1: v itself (K-NN)
     const std::size_t limit = rule_.connection == Connection::kKNearest ? rule_.k : scratch_.size();
     std::vector<FmtArc>& out = arcs_[v];  // arcs_ is never resized: spans of other vertices stay valid
     out.reserve(std::min(limit, scratch_.size()));
     for (const Neighbor& nb : scratch_) {
-      const auto u = static_cast<VertexId>(nb.id - base_);
+      const auto u = static_cast<VertexId>(nb.id - vertices_.base);
       if (u == v) continue;
       if (out.size() == limit) break;
       out.push_back({u, nb.distance});
@@ -101,8 +129,9 @@ class FmtNeighborhoods {
   }
 
   const NearestNeighbors& nn_;
-  Id base_;
+  BatchVertices vertices_;
   ConnectionRule rule_;
+  bool all_pairs_;
   std::vector<std::vector<FmtArc>> arcs_;
   std::vector<std::uint8_t> known_;
   std::vector<Neighbor> scratch_;

@@ -11,12 +11,15 @@
 //  * CD: cd.valid() on start and goal, then exactly once per sample
 //    (sample_batch_vertices(): the same vertices as sPRM* and Lazy-sPRM*
 //    for the same seed and options).
-//  * NN: one build() over the vertices; then each vertex's neighbourhood is
+//  * NN: one build() over the vertices. R-NN (the batch rule, projected
+//    for rnn-heuristic): one AP call (nn.all_pairs_within) when the
+//    expansion first needs a neighbourhood, the paper's count for FMT*; with
+//    options.neighborhoods = per-vertex, each vertex's neighbourhood is
 //    queried at most once, when the expansion first needs it, and cached
-//    (as OMPL's saveNeighborhood): R-NN within the batch rule (nn.within,
-//    projected for rnn-heuristic), K-NN the vertex's own k nearest
-//    (nn.nearest_k; directed, as OMPL's nearestK -- see FmtNeighborhoods).
-//    Vertices the expansion never reaches are never queried.
+//    (as OMPL's saveNeighborhood; nn.within), so vertices the expansion
+//    never reaches are never queried. K-NN: the vertex's own k nearest, per
+//    vertex in the same way (nn.nearest_k; directed, as OMPL's nearestK --
+//    see FmtNeighborhoods).
 //  * LP: lp.valid_motion(state y, state x, MotionLabel::kPlain), y the
 //    cheapest open tree vertex near x and x the vertex joining the tree: at
 //    most one call per (y, x) pair, at most one valid call per vertex
@@ -63,7 +66,7 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
   if (!roadmap) return result;
   const BatchVertices& vertices = roadmap->vertices;
   const ConnectionRule& rule = roadmap->rule;
-  FmtNeighborhoods near(nn, vertices, rule);
+  FmtNeighborhoods near(nn, vertices, rule, options.neighborhoods);
   const auto connect = [&](VertexId y, VertexId x) {
     return lp.valid_motion(store[vertices.base + y], store[vertices.base + x], MotionLabel::kPlain);
   };

@@ -49,7 +49,7 @@ PlannerResult lazy_sprm_star(const S& space, const std::vector<double>& start, c
   const BatchVertices& vertices = roadmap->vertices;
   const ConnectionRule& rule = roadmap->rule;
   Roadmap graph(vertices.count);
-  for_each_candidate_edge(nn, store, vertices, rule, deadline,
+  for_each_candidate_edge(nn, store, vertices, rule, options.neighborhoods, deadline,
                           [&](VertexId u, VertexId v, double cost) { graph.add_edge(u, v, cost); });
 
   std::vector<std::uint8_t> known_valid(graph.edges_added(), 0);

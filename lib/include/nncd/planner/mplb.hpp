@@ -20,9 +20,10 @@
 //     and states are the same in every batch):
 //     a. rule = the batch rule at n_b (Eq. 1 radius / k_n; the Sec. 5.3
 //        projection decided once, at the last batch's n).
-//     b. NN: the index is rebuilt over the prefix (one build()), then each
-//        vertex is queried once, in vertex order, as FMT* queries it
-//        (FmtNeighborhoods). No LP. G = the RGG of the batch = the
+//     b. NN: the index is rebuilt over the prefix (one build()), then R-NN
+//        makes one AP call over it (options.neighborhoods = all-pairs, the
+//        default) or, like K-NN, queries each vertex once, in vertex order,
+//        as FMT* queries it (FmtNeighborhoods). No LP. G = the RGG of the batch = the
 //        symmetric closure of these neighbourhoods: for R-NN they are
 //        symmetric already; for K-NN it is sPRM*'s edge set (v in knn(u) or
 //        u in knn(v)).
@@ -46,8 +47,9 @@
 //     at most once in the whole run, as lp.valid_motion(state y, state x,
 //     MotionLabel::kPlain), y in the tree and x joining it.
 //
-// Counts: CD once per sample (+2); NN: one build() and one query per vertex
-// per batch (R-NN within / K-NN nearest_k, as FMT*'s); LP: one per
+// Counts: CD once per sample (+2); NN: one build() per batch and one AP
+// call (R-NN) or one query per vertex (per-vertex R-NN within / K-NN
+// nearest_k, as FMT*'s) per batch; LP: one per
 // expansion connection attempt whose pair was not asked in an earlier
 // batch; time_graph: once per batch (K-NN's closure and the lower bounds).
 // Neither the expansion's heap nor LP-cache look-ups are timed.
@@ -224,7 +226,7 @@ PlannerResult mplb(const S& space, const std::vector<double>& start, const std::
     result.k = rule.k;
 
     index_batch_vertices(nn, batch);
-    FmtNeighborhoods near(nn, batch, rule);
+    FmtNeighborhoods near(nn, batch, rule, options.neighborhoods);
     mplb_detail::query_all(near, batch.count, deadline);
     if (deadline.passed()) break;  // else the closure would query the rest
     const bool knn = rule.connection == Connection::kKNearest;

@@ -32,6 +32,22 @@ enum class NewStateCheck {
   kSeparate,  // "separate"
 };
 
+/// How a batch planner (sPRM*, Lazy-sPRM*, FMT*, MPLB) finds the R-NN
+/// neighbourhoods of its vertices (the paper's Sec. 3: "one AP call in the
+/// case of batch algorithms"; its footnote: "AP can be replaced by a series
+/// of n R-NN queries"). kAllPairs: one all_pairs_within() call over the
+/// batch, which the index answers with its own self-join (kd_tree's box to
+/// box, the linear scan's n^2/2 distances, random_grid's grid join), counted
+/// as one AP in the profile. kPerVertex: one within() per vertex, counted as
+/// R-NN, as OMPL-based implementations (and the paper's runs) do; FMT*
+/// then queries only the vertices its expansion reaches. Both give the same
+/// neighbourhoods on an exact index. K-NN has no batch form: always per
+/// vertex.
+enum class BatchNeighbors {
+  kAllPairs,   // "all-pairs" (default)
+  kPerVertex,  // "per-vertex"
+};
+
 struct PlannerOptions {
   /// Uniform samples drawn (batch planners); valid ones become vertices.
   std::size_t samples = 1000;
@@ -49,6 +65,10 @@ struct PlannerOptions {
   /// mu(X_free) in Eq. 1; 0: the space's measure (an upper bound, which only
   /// enlarges r_n).
   double free_measure = 0;
+
+  // --- batch planners (sPRM*, Lazy-sPRM*, FMT*, MPLB) ---
+  /// Their R-NN neighbourhoods: one AP call, or one R-NN query per vertex.
+  BatchNeighbors neighborhoods = BatchNeighbors::kAllPairs;
 
   // --- tree planners (RRT*, LBT-RRT) ---
   /// Steering range: a new state is at most this far from its nearest tree
@@ -98,6 +118,17 @@ inline NewStateCheck parse_new_state_check(const std::string& text) {
 
 inline std::string new_state_check_name(NewStateCheck check) {
   return check == NewStateCheck::kInMotion ? "in-motion" : "separate";
+}
+
+/// "all-pairs", "per-vertex"; InputError naming the text otherwise.
+inline BatchNeighbors parse_batch_neighbors(const std::string& text) {
+  if (text == "all-pairs") return BatchNeighbors::kAllPairs;
+  if (text == "per-vertex") return BatchNeighbors::kPerVertex;
+  throw InputError("unknown neighbourhood query '" + text + "': expected all-pairs or per-vertex");
+}
+
+inline std::string batch_neighbors_name(BatchNeighbors how) {
+  return how == BatchNeighbors::kAllPairs ? "all-pairs" : "per-vertex";
 }
 
 }  // namespace nncd

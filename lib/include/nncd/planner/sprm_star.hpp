@@ -7,7 +7,9 @@
 //
 //  * space: the typed C-space; start, goal: states of it.
 //  * nn: an empty index over `store`; the planner adds the roadmap's
-//    states to `store` and builds `nn` over their ids (batch_roadmap.hpp).
+//    states to `store` and builds `nn` over their ids, then finds the
+//    candidate edges with one AP call (R-NN) or one query per vertex (K-NN,
+//    or options.neighborhoods = per-vertex; batch_roadmap.hpp).
 //  * cd.valid(const double*) is CD: called once on start and goal, then
 //    exactly once per sample (options.samples of them).
 //  * lp.valid_motion(a, b, MotionLabel) is LP: called exactly once per
@@ -43,10 +45,11 @@ PlannerResult sprm_star(const S& space, const std::vector<double>& start, const 
   const BatchVertices& vertices = roadmap->vertices;
   const ConnectionRule& rule = roadmap->rule;
   Roadmap graph(vertices.count);
-  for_each_candidate_edge(nn, store, vertices, rule, deadline, [&](VertexId u, VertexId v, double cost) {
-    if (lp.valid_motion(store[vertices.base + u], store[vertices.base + v], MotionLabel::kPlain))
-      graph.add_edge(u, v, cost);
-  });
+  for_each_candidate_edge(
+      nn, store, vertices, rule, options.neighborhoods, deadline, [&](VertexId u, VertexId v, double cost) {
+        if (lp.valid_motion(store[vertices.base + u], store[vertices.base + v], MotionLabel::kPlain))
+          graph.add_edge(u, v, cost);
+      });
   result.edges = graph.edge_count();
 
   RoadmapPath path;
