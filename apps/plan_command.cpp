@@ -141,7 +141,9 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);
-  const bool all_pairs = !tree && uses_all_pairs(options.connection, options.neighborhoods);
+  // What the planner will do with auto (planner/options.hpp), checked and recorded.
+  const BatchNeighbors neighborhoods = resolved_neighbors(options.neighborhoods, planner->info.has("nn_on_demand"));
+  const bool all_pairs = !tree && uses_all_pairs(options.connection, neighborhoods);
   for (const char* query : {tree ? "nearest" : "", options.connection == Connection::kKNearest ? "knn"
                                                    : all_pairs                                 ? "all_pairs"
                                                                                                : "within"})
@@ -191,7 +193,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["path"] = result.path;
     json["connect"] = connection_name(options.connection);
     if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
-    if (!tree) json["neighborhoods"] = batch_neighbors_name(options.neighborhoods);
+    if (!tree) json["neighborhoods"] = batch_neighbors_name(neighborhoods);
     json["nn_backend"] = args.nn;
     json["nn_structure"] = raw->structure();  // what answered at the end (auto: linear or kd_tree)
     json["checker"] = checker_name;
@@ -234,8 +236,9 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
                   "tree planners: in-motion (default: the steered state is checked only inside LP-A, as OMPL) "
                   "or separate (a CD call on it before LP-A)");
   cmd->add_option("--neighborhoods", args->neighborhoods,
-                  "batch planners' R-NN neighbourhoods: all-pairs (default: one AP call, the index's self-join) "
-                  "or per-vertex (one R-NN query per vertex, as OMPL's planners)");
+                  "batch planners' R-NN neighbourhoods: all-pairs (one AP call, the index's self-join), per-vertex "
+                  "(one R-NN query per vertex, as OMPL's planners) or auto (default: all-pairs, or per-vertex for "
+                  "a planner that asks them on demand, FMT*)");
   cmd->add_option("--nn", args->nn, "NN backend (default " + default_nn_backend() + "):\n" + nn_backends().help());
   cmd->add_option("--nn-option", args->nn_options, "an NN backend option as key=value (repeatable; see --nn)");
   cmd->add_option("--checker", args->checker,

@@ -12,10 +12,12 @@
 // and problem with its default GNAT swapped for nncd's default backend (auto) by
 // nncd::use_nncd_nearest_neighbors (docs/PERFORMANCE.md); on the mesh
 // problems, ompl_RRTstar_nncd_cd / ompl_RRTstar, the same with FCL swapped
-// for nncd's checker. And each batch planner against itself with one R-NN
-// query per vertex instead of its one AP call: <planner> /
-// <planner>_per_vertex (compare nn_total_s: tools/bench_ratios.py --metric
-// nn_total_s). n is the number of samples (batch planners) or iterations
+// for nncd's checker. And each batch planner against itself the other way
+// (planner/options.hpp, BatchNeighbors): <planner> / <planner>_per_vertex,
+// n R-NN queries instead of the default one AP call, and fmt_star /
+// fmt_star_all_pairs, the one AP call instead of its default queries on
+// demand (compare nn_total_s: tools/bench_ratios.py --metric nn_total_s).
+// n is the number of samples (batch planners) or iterations
 // (RRT*, LBT-RRT); sizes 1000 (in ci/test's bench-smoke) and 10000 (the
 // measured size, left out of the smoke by its /n:<d>0000 rule). Scenarios:
 // the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2) and grid3d
@@ -277,12 +279,15 @@ const bool registered = [] {
       std::apply(
           [&](const auto&... planner) {
             (add_chi(planner.name, spec, n, [=](benchmark::State& s) { run_nncd(s, planner, spec, n); }), ...);
-            // Batch planners with n R-NN queries instead of one AP call.
+            // Batch planners the other way: n R-NN queries instead of one
+            // AP call, or (a planner that asks on demand) the one AP call.
             (
                 [&] {
-                  if (planner.info().has("batch"))
-                    add_chi(std::string(planner.name).append("_per_vertex"), spec, n,
-                            [=](benchmark::State& s) { run_nncd(s, planner, spec, n, BatchNeighbors::kPerVertex); });
+                  if (!planner.info().has("batch")) return;
+                  const bool on_demand = planner.info().has("nn_on_demand");
+                  const BatchNeighbors other = on_demand ? BatchNeighbors::kAllPairs : BatchNeighbors::kPerVertex;
+                  add_chi(std::string(planner.name).append(on_demand ? "_all_pairs" : "_per_vertex"), spec, n,
+                          [=](benchmark::State& s) { run_nncd(s, planner, spec, n, other); });
                 }(),
                 ...);
           },

@@ -455,7 +455,11 @@ TEST(CliPlan, NeighborhoodsAreOneApCallOrOneQueryPerVertex) {
       ASSERT_EQ(r.code, 0) << r.err;
       runs[how] = nlohmann::json::parse(r.out);
     }
-    EXPECT_EQ(runs[""]["neighborhoods"], "all-pairs");
+    // auto: all pairs, except for FMT*, which asks on demand.
+    const bool on_demand = std::string(planner) == "fmt_star";
+    EXPECT_EQ(runs[""]["neighborhoods"], on_demand ? "per-vertex" : "all-pairs");
+    EXPECT_EQ(runs[""]["counts"], runs[on_demand ? "per-vertex" : "all-pairs"]["counts"]);
+    EXPECT_EQ(runs["all-pairs"]["neighborhoods"], "all-pairs");
     EXPECT_EQ(runs["per-vertex"]["neighborhoods"], "per-vertex");
     const auto& ap = runs["all-pairs"]["counts"];
     const auto& per_vertex = runs["per-vertex"]["counts"];
@@ -493,7 +497,7 @@ TEST(CliPlan, BadArgumentsExitTwo) {
       {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--neighborhoods", "per-vertex"},
        "--neighborhoods applies to batch planners, not rrt_star"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--neighborhoods", "ap"},
-       "unknown neighbourhood query 'ap': expected all-pairs or per-vertex"},
+       "unknown neighbourhood query 'ap': expected auto, all-pairs or per-vertex"},
       {{"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=4", "--checker", "box"},
        "checker box does not check the hypercube (expected: hypercube)"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "hypercube"},

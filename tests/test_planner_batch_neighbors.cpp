@@ -1,6 +1,6 @@
 // Batch planners' two ways to find R-NN neighbourhoods (planner/options.hpp,
-// BatchNeighbors): one AP call (all_pairs_within, the default) and one R-NN
-// query per vertex must give the same run, call for call, on every exact
+// BatchNeighbors): one AP call (all_pairs_within) and one R-NN query per
+// vertex must give the same run, call for call, on every exact
 // backend; the profile counts the first as one AP per batch and no R-NN,
 // the second as R-NN queries and no AP. Every batch planner of the registry
 // is run, so a new one is covered by this file.
@@ -202,9 +202,35 @@ TEST(BatchNeighbors, BatchPairsAreTheOraclesPairsInQueryOrder) {
 
 TEST(BatchNeighbors, ParsesAndNames) {
   EXPECT_EQ(parse_batch_neighbors("all-pairs"), BatchNeighbors::kAllPairs);
-  EXPECT_EQ(parse_batch_neighbors(batch_neighbors_name(BatchNeighbors::kPerVertex)), BatchNeighbors::kPerVertex);
+  for (BatchNeighbors how : {BatchNeighbors::kAuto, BatchNeighbors::kAllPairs, BatchNeighbors::kPerVertex})
+    EXPECT_EQ(parse_batch_neighbors(batch_neighbors_name(how)), how);
   EXPECT_THROW(parse_batch_neighbors("ap"), InputError);
-  EXPECT_EQ(PlannerOptions{}.neighborhoods, BatchNeighbors::kAllPairs);
+  EXPECT_EQ(PlannerOptions{}.neighborhoods, BatchNeighbors::kAuto);
+  EXPECT_EQ(resolved_neighbors(BatchNeighbors::kAuto, false), BatchNeighbors::kAllPairs);
+  EXPECT_EQ(resolved_neighbors(BatchNeighbors::kAuto, true), BatchNeighbors::kPerVertex);
+  EXPECT_EQ(resolved_neighbors(BatchNeighbors::kAllPairs, true), BatchNeighbors::kAllPairs);
+}
+
+// The default (auto) is the planner's own way: one AP call for those that
+// need every neighbourhood, queries on demand for those that say so (FMT*).
+TEST(BatchNeighbors, AutoIsAllPairsUnlessThePlannerAsksOnDemand) {
+  int on_demand = 0;
+  for_each_batch_planner([&](const auto& planner) {
+    SCOPED_TRACE(planner.name);
+    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
+    const PlannerOptions options = options_for(600, Connection::kRadius, 3);
+    ASSERT_EQ(options.neighborhoods, BatchNeighbors::kAuto);
+    const BatchRun run = run_batch(planner, problem, options, "kd_tree");
+    if (planner.info().has("nn_on_demand")) {
+      ++on_demand;
+      EXPECT_EQ(run.ap, 0u);
+      EXPECT_GT(run.rnn, 0u);
+    } else {
+      EXPECT_GE(run.ap, 1u);
+      EXPECT_EQ(run.rnn, 0u);
+    }
+  });
+  EXPECT_EQ(on_demand, 1);  // FMT*
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 //    R-NN: r_n of Eq. 1 (mu = options.free_measure or the space's measure);
 //    with the heuristic, when Sec. 5.3 applies, the projected ball of
 //    radius r_X1(n) in X1. K-NN: k = min(k_n(d, n), n - 1) nearest others.
-//  * Candidate edges. R-NN with options.neighborhoods = all-pairs (the
-//    default): one AP call, nn.all_pairs_within() at the rule's query
+//  * Candidate edges. R-NN with options.neighborhoods = all-pairs (or auto,
+//    the default): one AP call, nn.all_pairs_within() at the rule's query
 //    radius (filtered by the projection under the heuristic; batch_pairs()),
 //    the paper's "one AP call" of a batch planner. Otherwise (K-NN, or
 //    per-vertex) each vertex is queried once, in vertex order. Either way
@@ -138,9 +138,11 @@ struct BatchPair {
   double cost;
 };
 
-/// Whether a batch's neighbourhoods under `connection` come from one AP call.
+/// Whether a batch's neighbourhoods under `connection` come from one AP call
+/// (kAuto: yes, for a planner that needs every neighbourhood; one that asks
+/// on demand resolves `how` first, resolved_neighbors()).
 inline bool uses_all_pairs(Connection connection, BatchNeighbors how) {
-  return how == BatchNeighbors::kAllPairs && connection != Connection::kKNearest;
+  return how != BatchNeighbors::kPerVertex && connection != Connection::kKNearest;
 }
 
 /// Every R-NN pair of the batch's vertices under `rule` (not K-NN) from one

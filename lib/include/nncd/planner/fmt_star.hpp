@@ -12,14 +12,15 @@
 //    (sample_batch_vertices(): the same vertices as sPRM* and Lazy-sPRM*
 //    for the same seed and options).
 //  * NN: one build() over the vertices. R-NN (the batch rule, projected
-//    for rnn-heuristic): one AP call (nn.all_pairs_within) when the
-//    expansion first needs a neighbourhood, the paper's count for FMT*; with
-//    options.neighborhoods = per-vertex, each vertex's neighbourhood is
-//    queried at most once, when the expansion first needs it, and cached
-//    (as OMPL's saveNeighborhood; nn.within), so vertices the expansion
-//    never reaches are never queried. K-NN: the vertex's own k nearest, per
-//    vertex in the same way (nn.nearest_k; directed, as OMPL's nearestK --
-//    see FmtNeighborhoods).
+//    for rnn-heuristic), by default (options.neighborhoods auto or
+//    per-vertex): each vertex's neighbourhood is queried at most once, when
+//    the expansion first needs it, and cached (as OMPL's saveNeighborhood;
+//    nn.within), so vertices the expansion never reaches are never queried
+//    (capability "nn_on_demand"). With all-pairs: one AP call
+//    (nn.all_pairs_within) at the first need, the paper's count for FMT*,
+//    which pays only when the expansion reaches most vertices. K-NN: the
+//    vertex's own k nearest, per vertex as above (nn.nearest_k; directed,
+//    as OMPL's nearestK -- see FmtNeighborhoods).
 //  * LP: lp.valid_motion(state y, state x, MotionLabel::kPlain), y the
 //    cheapest open tree vertex near x and x the vertex joining the tree: at
 //    most one call per (y, x) pair, at most one valid call per vertex
@@ -66,7 +67,7 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
   if (!roadmap) return result;
   const BatchVertices& vertices = roadmap->vertices;
   const ConnectionRule& rule = roadmap->rule;
-  FmtNeighborhoods near(nn, vertices, rule, options.neighborhoods);
+  FmtNeighborhoods near(nn, vertices, rule, resolved_neighbors(options.neighborhoods, true));
   const auto connect = [&](VertexId y, VertexId x) {
     return lp.valid_motion(store[vertices.base + y], store[vertices.base + x], MotionLabel::kPlain);
   };
@@ -80,7 +81,7 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
 struct FmtStarPlanner {
   static constexpr const char* name = "fmt_star";
   static ComponentInfo info() {
-    return {name, "FMT*: a batch of samples and a lazy expansion from the start", {"batch"}, {}};
+    return {name, "FMT*: a batch of samples and a lazy expansion from the start", {"batch", "nn_on_demand"}, {}};
   }
   template <class... Args>
   static PlannerResult run(Args&&... args) {

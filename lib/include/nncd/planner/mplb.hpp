@@ -21,8 +21,8 @@
 //     a. rule = the batch rule at n_b (Eq. 1 radius / k_n; the Sec. 5.3
 //        projection decided once, at the last batch's n).
 //     b. NN: the index is rebuilt over the prefix (one build()), then R-NN
-//        makes one AP call over it (options.neighborhoods = all-pairs, the
-//        default) or, like K-NN, queries each vertex once, in vertex order,
+//        makes one AP call over it (options.neighborhoods = all-pairs or
+//        auto, the default) or, like K-NN, queries each vertex once, in vertex order,
 //        as FMT* queries it (FmtNeighborhoods). No LP. G = the RGG of the batch = the
 //        symmetric closure of these neighbourhoods: for R-NN they are
 //        symmetric already; for K-NN it is sPRM*'s edge set (v in knn(u) or

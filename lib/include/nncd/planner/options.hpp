@@ -41,12 +41,23 @@ enum class NewStateCheck {
 /// as one AP in the profile. kPerVertex: one within() per vertex, counted as
 /// R-NN, as OMPL-based implementations (and the paper's runs) do; FMT*
 /// then queries only the vertices its expansion reaches. Both give the same
-/// neighbourhoods on an exact index. K-NN has no batch form: always per
+/// neighbourhoods on an exact index. kAuto (the default): all pairs for the
+/// planners that need every neighbourhood (sPRM*, Lazy-sPRM*, MPLB), per
+/// vertex for those that ask them on demand (FMT*, registry capability
+/// "nn_on_demand"), which often stop long before they reach every vertex
+/// (docs/PERFORMANCE.md measures both). K-NN has no batch form: always per
 /// vertex.
 enum class BatchNeighbors {
-  kAllPairs,   // "all-pairs" (default)
+  kAuto,       // "auto" (default)
+  kAllPairs,   // "all-pairs"
   kPerVertex,  // "per-vertex"
 };
+
+/// What kAuto means for a planner that asks neighbourhoods on demand or not.
+inline BatchNeighbors resolved_neighbors(BatchNeighbors how, bool on_demand) {
+  if (how != BatchNeighbors::kAuto) return how;
+  return on_demand ? BatchNeighbors::kPerVertex : BatchNeighbors::kAllPairs;
+}
 
 struct PlannerOptions {
   /// Uniform samples drawn (batch planners); valid ones become vertices.
@@ -68,7 +79,7 @@ struct PlannerOptions {
 
   // --- batch planners (sPRM*, Lazy-sPRM*, FMT*, MPLB) ---
   /// Their R-NN neighbourhoods: one AP call, or one R-NN query per vertex.
-  BatchNeighbors neighborhoods = BatchNeighbors::kAllPairs;
+  BatchNeighbors neighborhoods = BatchNeighbors::kAuto;
 
   // --- tree planners (RRT*, LBT-RRT) ---
   /// Steering range: a new state is at most this far from its nearest tree
@@ -120,15 +131,24 @@ inline std::string new_state_check_name(NewStateCheck check) {
   return check == NewStateCheck::kInMotion ? "in-motion" : "separate";
 }
 
-/// "all-pairs", "per-vertex"; InputError naming the text otherwise.
+/// "auto", "all-pairs", "per-vertex"; InputError naming the text otherwise.
 inline BatchNeighbors parse_batch_neighbors(const std::string& text) {
+  if (text == "auto") return BatchNeighbors::kAuto;
   if (text == "all-pairs") return BatchNeighbors::kAllPairs;
   if (text == "per-vertex") return BatchNeighbors::kPerVertex;
-  throw InputError("unknown neighbourhood query '" + text + "': expected all-pairs or per-vertex");
+  throw InputError("unknown neighbourhood query '" + text + "': expected auto, all-pairs or per-vertex");
 }
 
 inline std::string batch_neighbors_name(BatchNeighbors how) {
-  return how == BatchNeighbors::kAllPairs ? "all-pairs" : "per-vertex";
+  switch (how) {
+    case BatchNeighbors::kAuto:
+      return "auto";
+    case BatchNeighbors::kAllPairs:
+      return "all-pairs";
+    case BatchNeighbors::kPerVertex:
+      return "per-vertex";
+  }
+  return "?";
 }
 
 }  // namespace nncd

@@ -7,7 +7,10 @@
 //
 // Capabilities: "tree" (grows from the start one iteration at a time: takes
 // iterations, range and the new-state check; needs nearest queries) or
-// "batch" (a set of samples first).
+// "batch" (a set of samples first; takes the neighbourhood query, all pairs
+// or per vertex); "nn_on_demand" (a batch planner that asks a vertex's
+// neighbourhood only when it reaches the vertex: its auto neighbourhoods
+// are per vertex, planner/options.hpp).
 
 #include <string_view>
 #include <tuple>
