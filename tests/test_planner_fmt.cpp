@@ -341,15 +341,21 @@ void expect_fmt_lp_structure(const PlanRun& run, EdgeFn&& edge) {
 
 // ---- counts: FMT* ------------------------------------------------------------
 
+// The run the count tests read: R-NN on the 4-d hypercube, seed 3, its
+// neighbourhoods found `how`.
+constexpr std::size_t kCountedSamples = 800;
+PlanRun counted_run(Planner planner, BatchNeighbors how) {
+  PlannerOptions options = options_for(kCountedSamples, Connection::kRadius, 3);
+  options.neighborhoods = how;
+  return run_planner(planner, make_scenario("hypercube:d=4,mu=0.25"), options);
+}
+
 TEST(FmtStar, CdOncePerSampleNeighbourhoodsOnceLpOnRggEdges) {
   for (BatchNeighbors how : {BatchNeighbors::kAllPairs, BatchNeighbors::kPerVertex}) {
     SCOPED_TRACE(batch_neighbors_name(how));
-    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
-    PlannerOptions options = options_for(800, Connection::kRadius, 3);
-    options.neighborhoods = how;
-    const PlanRun run = run_planner(Planner::kFmt, problem, options);
+    const PlanRun run = counted_run(Planner::kFmt, how);
     ASSERT_TRUE(run.result.solved);
-    EXPECT_EQ(run.cd_calls, options.samples + 2);
+    EXPECT_EQ(run.cd_calls, kCountedSamples + 2);
     ASSERT_EQ(run.builds, (std::vector<std::size_t>{run.states.size()}));
     // One AP call, or each vertex's neighbourhood at most once.
     const std::vector<Id>& queried = run.nn_queried.front();
@@ -448,13 +454,10 @@ TEST(Mplb, BatchScheduleDoublesUpToN) {
 TEST(Mplb, CdOncePerSampleNnOncePerVertexPerBatchLpPairsOnce) {
   for (BatchNeighbors how : {BatchNeighbors::kAllPairs, BatchNeighbors::kPerVertex}) {
     SCOPED_TRACE(batch_neighbors_name(how));
-    const Problem problem = make_scenario("hypercube:d=4,mu=0.25");
-    PlannerOptions options = options_for(800, Connection::kRadius, 3);
-    options.neighborhoods = how;
-    const PlanRun run = run_planner(Planner::kMplb, problem, options);
+    const PlanRun run = counted_run(Planner::kMplb, how);
     ASSERT_TRUE(run.result.solved);
-    EXPECT_EQ(run.cd_calls, options.samples + 2);
-    const std::vector<std::size_t> sizes = mplb_batch_sizes(options.samples);
+    EXPECT_EQ(run.cd_calls, kCountedSamples + 2);
+    const std::vector<std::size_t> sizes = mplb_batch_sizes(kCountedSamples);
     ASSERT_EQ(run.builds.size(), sizes.size());
     EXPECT_EQ(run.graph_calls, static_cast<int>(sizes.size()));  // one lower-bound search per batch
     EXPECT_EQ(run.builds.back(), run.states.size());
