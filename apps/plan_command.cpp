@@ -46,7 +46,7 @@ class Progress {
                  static_cast<unsigned long long>(p.count(Primitive::kCdInLp)),
                  static_cast<unsigned long long>(p.count(Primitive::kLp)),
                  static_cast<unsigned long long>(p.count(Primitive::kNearest) + p.count(Primitive::kKNearest) +
-                                                 p.count(Primitive::kRNearest)));
+                                                 p.count(Primitive::kRNearest) + p.count(Primitive::kAllPairs)));
   }
 
  private:
@@ -122,6 +122,8 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   if (!args.neighborhoods.empty()) {
     if (tree) throw InputError("--neighborhoods applies to batch planners, not " + args.planner);
     options.neighborhoods = parse_batch_neighbors(args.neighborhoods);
+    if (options.neighborhoods == BatchNeighbors::kAllPairs && options.connection == Connection::kKNearest)
+      throw InputError("--neighborhoods all-pairs needs R-NN (--connect rnn or rnn-heuristic); K-NN asks per vertex");
   }
   options.seed = args.seed;
   options.time_limit_s = args.time_limit;
@@ -193,7 +195,8 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["path"] = result.path;
     json["connect"] = connection_name(options.connection);
     if (tree) json["new_state_check"] = new_state_check_name(options.new_state_check);
-    if (!tree) json["neighborhoods"] = batch_neighbors_name(neighborhoods);
+    if (!tree)
+      json["neighborhoods"] = batch_neighbors_name(all_pairs ? BatchNeighbors::kAllPairs : BatchNeighbors::kPerVertex);
     json["nn_backend"] = args.nn;
     json["nn_structure"] = raw->structure();  // what answered at the end (auto: linear or kd_tree)
     json["checker"] = checker_name;

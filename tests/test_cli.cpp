@@ -475,6 +475,13 @@ TEST(CliPlan, NeighborhoodsAreOneApCallOrOneQueryPerVertex) {
   const CliResult r = run({"plan", "--planner", "rrt_star", "--scenario", "hypercube:d=4,mu=0.25", "--n", "100"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out).contains("neighborhoods"));
+  // K-NN has no batch form: the record says per vertex, and no AP is made.
+  const CliResult knn =
+      run({"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=4,mu=0.25", "--n", "300", "--connect", "knn"});
+  ASSERT_EQ(knn.code, 0) << knn.err;
+  const auto knn_json = nlohmann::json::parse(knn.out);
+  EXPECT_EQ(knn_json["neighborhoods"], "per-vertex");
+  EXPECT_EQ(knn_json["counts"]["ap"], 0);
 }
 
 TEST(CliPlan, BadArgumentsExitTwo) {
@@ -498,6 +505,8 @@ TEST(CliPlan, BadArgumentsExitTwo) {
        "--neighborhoods applies to batch planners, not rrt_star"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--neighborhoods", "ap"},
        "unknown neighbourhood query 'ap': expected auto, all-pairs or per-vertex"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--connect", "knn", "--neighborhoods", "all-pairs"},
+       "--neighborhoods all-pairs needs R-NN"},
       {{"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=4", "--checker", "box"},
        "checker box does not check the hypercube (expected: hypercube)"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "hypercube"},

@@ -75,9 +75,17 @@ const std::vector<Case> kCases = {
     {"hypercube:d=4,mu=0.25", Connection::kRadiusHeuristic, 800},
     {"random_polygons:robots=2", Connection::kRadiusHeuristic, 2000},
     {"random_polygons:robots=2", Connection::kRadius, 2000},
+    {"cubicles:robots=1", Connection::kRadius, 600},  // SE(3): the join compares canonical quaternions
 };
 
-const std::vector<std::string> kExactBackends = {"kd_tree", "linear", "auto", "gnat"};
+// Every exact backend of the registry (random_grid may miss pairs, and
+// differently per query and per join).
+std::vector<std::string> exact_backends() {
+  std::vector<std::string> out;
+  for (const NnBackendEntry& e : nn_backends().entries())
+    if (e.info.has("exact") && e.info.has("within") && e.info.has("all_pairs")) out.push_back(e.info.name);
+  return out;
+}
 
 template <class F>
 void for_each_batch_planner(F&& f) {
@@ -90,7 +98,7 @@ TEST(BatchNeighbors, AllPairsAndPerVertexGiveTheSameRunOnEveryExactBackend) {
   for_each_batch_planner([&](const auto& planner) {
     ++planners;
     for (const Case& c : kCases)
-      for (const std::string& backend : kExactBackends) {
+      for (const std::string& backend : exact_backends()) {
         SCOPED_TRACE(std::string(planner.name) + " " + c.scenario + " " + connection_name(c.connection) + " " +
                      backend);
         const Problem problem = make_scenario(c.scenario);

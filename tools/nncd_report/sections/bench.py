@@ -19,7 +19,7 @@ def section_bench(bench, path):
         variants[parts[1] if len(parts) > 1 else ""] = variants.get(parts[1] if len(parts) > 1 else "", 0) + 1
     ctx = bench.get("context", {})
     chi_rows = [[f"`{b['name']}`", fmt(b.get("real_time")) + " " + b.get("time_unit", ""), fmt(b.get("chi")),
-                 fmt(b.get("n_cd")), fmt(b.get("n_rnn"))] for b in bench["benchmarks"]
+                 fmt(b.get("n_cd")), fmt(b.get("n_rnn")), fmt(b.get("n_ap"))] for b in bench["benchmarks"]
                 if str(b.get("name", "")).startswith("Chi/") and "chi" in b][:12]
     text = [f"`build/bin/bench` on {ctx.get('host_name', '?')} ({ctx.get('num_cpus', '?')} CPUs, "
             f"{ctx.get('mhz_per_cpu', '?')} MHz), {ctx.get('date', '?')}; Google Benchmark library build: "
@@ -28,5 +28,5 @@ def section_bench(bench, path):
                   [[f"`{k}`", sum(v.values()), ", ".join(sorted(v))] for k, v in sorted(families.items())])]
     if chi_rows:
         text += ["Whole-planner chi from the `Chi/` family (first 12):",
-                 table(["benchmark", "time", "chi", "#CD", "#R-NN"], chi_rows)]
+                 table(["benchmark", "time", "chi", "#CD", "#R-NN", "#AP"], chi_rows)]
     return Section("bench", "Benchmarks (results/bench.json)", text)

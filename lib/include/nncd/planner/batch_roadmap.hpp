@@ -159,6 +159,7 @@ inline std::vector<BatchPair> batch_pairs(const NearestNeighbors& nn, const Batc
       continue;
     out.push_back({static_cast<VertexId>(p.i - vertices.base), static_cast<VertexId>(p.j - vertices.base), p.distance});
   }
+  std::vector<NeighborPair>().swap(found);  // before the sort: one copy of the pairs at a time
   std::sort(out.begin(), out.end(), [](const BatchPair& a, const BatchPair& b) {
     return a.u != b.u ? a.u < b.u : a.cost != b.cost ? a.cost < b.cost : a.v < b.v;
   });

@@ -35,8 +35,9 @@
 // Neighbourhoods come from a class with `std::span<const FmtArc> of(v)`:
 // FmtNeighborhoods queries the index on first need and caches (FMT* and
 // OMPL's saveNeighborhood), so each vertex's neighbourhood is queried at
-// most once, or, for R-NN by default, makes one AP call for all of them at
-// the first need; MPLB passes them all queried up front (R-NN) or their
+// most once, or, for R-NN with all pairs (MPLB's default; FMT*'s with
+// --neighborhoods all-pairs), makes one AP call for all of them at the
+// first need; MPLB passes them all queried up front (R-NN) or their
 // symmetric closure (K-NN, mplb.hpp). The spans must stay valid while other
 // vertices' neighbourhoods are computed.
 //
@@ -68,8 +69,9 @@ struct FmtArc {
 
 /// Each vertex's neighbourhood under `rule`, queried on first need and
 /// cached. R-NN: every other vertex within the rule (symmetric); with
-/// BatchNeighbors::kAllPairs the first need makes one AP call for every
-/// vertex (batch_pairs()), otherwise one R-NN query per vertex asked for.
+/// BatchNeighbors::kAllPairs or kAuto (a caller that asks on demand, FMT*,
+/// resolves auto first) the first need makes one AP call for every vertex
+/// (batch_pairs()), with kPerVertex one R-NN query per vertex asked for.
 /// K-NN: the vertex's own rule.k nearest others, as OMPL's FMT with
 /// nearestK, so the relation is directed: z offers x when x is among z's k
 /// nearest, and x picks its parent among its own k nearest. Either R-NN way
@@ -100,13 +102,14 @@ class FmtNeighborhoods {
   void compute_all() {
     ++queries_;
     std::vector<std::size_t> degree(arcs_.size(), 0);
-    const std::vector<BatchPair> pairs = batch_pairs(nn_, vertices_, rule_);
+    std::vector<BatchPair> pairs = batch_pairs(nn_, vertices_, rule_);
     for (const BatchPair& p : pairs) ++degree[p.u], ++degree[p.v];
     for (std::size_t v = 0; v < arcs_.size(); ++v) arcs_[v].reserve(degree[v]);
     for (const BatchPair& p : pairs) {
       arcs_[p.u].push_back({p.v, p.cost});
       arcs_[p.v].push_back({p.u, p.cost});
     }
+    std::vector<BatchPair>().swap(pairs);  // the arcs hold them now
     for (std::vector<FmtArc>& list : arcs_)
       std::sort(list.begin(), list.end(),
                 [](const FmtArc& a, const FmtArc& b) { return a.cost != b.cost ? a.cost < b.cost : a.to < b.to; });
