@@ -155,9 +155,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const ComponentOptions given_nn_options = ComponentOptions::parse(args.nn_options, "--nn-option");
 
   return with_problem_space(problem, [&](const auto& space) {
-    // random_grid is built for one radius, up front: the query radius at
-    // n = samples + 2 (the most vertices a run can have; the planner's own
-    // radius, at its n, is no smaller). K-NN gives it r_n there.
+    // random_grid is designed for one radius: first the query radius at
+    // n = samples + 2 (the most vertices a run can have, so the smallest
+    // radius); a batch planner re-designs it for its own radius before it
+    // builds (NearestNeighbors::expect_radius). K-NN gives it r_n there.
     PlannerOptions grid_rule = options;
     if (grid_rule.connection == Connection::kKNearest) grid_rule.connection = Connection::kRadius;
     const std::size_t n_max = options.samples + 2;

@@ -484,6 +484,22 @@ TEST(CliPlan, NeighborhoodsAreOneApCallOrOneQueryPerVertex) {
   EXPECT_EQ(knn_json["counts"]["ap"], 0);
 }
 
+// random_grid is designed for one radius; every batch planner tells it its
+// own (MPLB one per batch, each larger than the last batch's) before it
+// builds, so none asks beyond the design.
+TEST(CliPlan, RandomGridServesEveryBatchPlannersRadius) {
+  for (const char* planner : {"sprm_star", "lazy_sprm_star", "fmt_star", "mplb"})
+    for (const char* how : {"all-pairs", "per-vertex"}) {
+      SCOPED_TRACE(std::string(planner) + " " + how);
+      const CliResult r = run({"plan", "--planner", planner, "--scenario", "hypercube:d=4,mu=0.25", "--n", "800",
+                               "--nn", "random_grid", "--neighborhoods", how});
+      ASSERT_EQ(r.code, 0) << r.err;
+      const auto json = nlohmann::json::parse(r.out);
+      EXPECT_TRUE(json["solved"].get<bool>());
+      EXPECT_EQ(json["nn_backend"], "random_grid");
+    }
+}
+
 TEST(CliPlan, BadArgumentsExitTwo) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"plan", "--planner", "prm", "--scenario", "grid3d"}, "'prm' is not available"},

@@ -181,7 +181,7 @@ TEST(BatchNeighbors, BatchPairsAreTheOraclesPairsInQueryOrder) {
       rule.radius *= 3;                                        // enough pairs to test at this n
       rule.query_radius = rule.radius + dropped;
       const auto kd = make_index("kd_tree", space, store);
-      index_batch_vertices(*kd, vertices);
+      index_batch_vertices(*kd, vertices, rule);
       const std::vector<BatchPair> pairs = batch_pairs(*kd, vertices, rule);
       std::vector<BatchPair> expected;
       for (VertexId u = 0; u < vertices.count; ++u) {

@@ -532,10 +532,10 @@ TEST(Mplb, KNearestGraphIsTheSymmetricClosure) {
   }
   const auto nn = make_index("kd_tree", space, store);
   const BatchVertices vertices{true, 0, store.size()};
-  index_batch_vertices(*nn, vertices);
   ConnectionRule rule;
   rule.connection = Connection::kKNearest;
   rule.k = 4;
+  index_batch_vertices(*nn, vertices, rule);
   FmtNeighborhoods near(*nn, vertices, rule, BatchNeighbors::kAllPairs);  // K-NN: per vertex anyway
   mplb_detail::query_all(near, vertices.count, Deadline(0));
   EXPECT_EQ(near.queries(), vertices.count);

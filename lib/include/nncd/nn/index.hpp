@@ -44,6 +44,10 @@ class NearestNeighbors {
   virtual bool exact() const { return true; }
   virtual bool supports(NnQuery) const { return true; }
 
+  /// The radius the next queries will ask (a batch planner says it before
+  /// build()). A backend designed for one radius (random_grid) re-designs
+  /// for it; the others ignore it.
+  virtual void expect_radius(double) {}
   virtual void build(std::span<const Id> ids) = 0;
   virtual void insert(Id id) = 0;
   virtual bool remove(Id) { unsupported("remove"); }

@@ -243,6 +243,11 @@ class RandomGrid final : public NearestNeighbors {
     stats_.reported += out.size();
   }
 
+  /// Re-designs for r when it is not the radius of the design.
+  void expect_radius(double r) override {
+    if (r != design_.radius()) set_radius(r);
+  }
+
   /// Re-designs the grids for radius r (cell side, number of grids, shifts
   /// from the same seed) and re-hashes every indexed state.
   void set_radius(double r) {

@@ -98,8 +98,10 @@ inline ConnectionRule batch_rule(const ConnectionSchedule& schedule, std::size_t
   return rule;
 }
 
-/// Gives every vertex to the (empty) index in one build().
-inline void index_batch_vertices(NearestNeighbors& nn, const BatchVertices& vertices) {
+/// Gives every vertex to the (empty) index in one build(), after telling it
+/// the radius it will be asked (R-NN; K-NN asks none).
+inline void index_batch_vertices(NearestNeighbors& nn, const BatchVertices& vertices, const ConnectionRule& rule) {
+  if (rule.connection != Connection::kKNearest) nn.expect_radius(rule.query_radius);
   std::vector<Id> ids(vertices.count);
   for (std::size_t v = 0; v < ids.size(); ++v) ids[v] = vertices.base + static_cast<Id>(v);
   nn.build(ids);
@@ -128,7 +130,7 @@ std::optional<BatchRoadmap> start_batch_roadmap(const S& space, const std::vecto
   result.vertices = vertices.count;
   result.radius = roadmap.rule.radius;
   result.k = roadmap.rule.k;
-  index_batch_vertices(nn, vertices);
+  index_batch_vertices(nn, vertices, roadmap.rule);
   return roadmap;
 }
 

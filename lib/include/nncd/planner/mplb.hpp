@@ -225,7 +225,7 @@ PlannerResult mplb(const S& space, const std::vector<double>& start, const std::
     result.radius = rule.radius;
     result.k = rule.k;
 
-    index_batch_vertices(nn, batch);
+    index_batch_vertices(nn, batch, rule);
     FmtNeighborhoods near(nn, batch, rule, options.neighborhoods);
     mplb_detail::query_all(near, batch.count, deadline);
     if (deadline.passed()) break;  // else the closure would query the rest

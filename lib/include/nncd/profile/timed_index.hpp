@@ -62,6 +62,7 @@ class TimedIndex final : public NearestNeighbors {
   bool exact() const override { return inner_.exact(); }
   bool supports(NnQuery q) const override { return inner_.supports(q); }
 
+  void expect_radius(double r) override { inner_.expect_radius(r); }
   void build(std::span<const Id> ids) override {
     upkeep([&] { inner_.build(ids); });
   }
