@@ -67,6 +67,7 @@ PlannerResult fmt_star(const S& space, const std::vector<double>& start, const s
   if (!roadmap) return result;
   const BatchVertices& vertices = roadmap->vertices;
   const ConnectionRule& rule = roadmap->rule;
+  // true: FMT* asks on demand, the "nn_on_demand" its descriptor below declares.
   FmtNeighborhoods near(nn, vertices, rule, resolved_neighbors(options.neighborhoods, true));
   const auto connect = [&](VertexId y, VertexId x) {
     return lp.valid_motion(store[vertices.base + y], store[vertices.base + x], MotionLabel::kPlain);
