@@ -5,11 +5,14 @@
 //   LP/<scenario spec>/<checker>/res_milli:<r>  one valid_motion() per iteration,
 //   LP/<scenario spec>/<checker>/step_milli:<s>   resolution r/1000 of the extent or STEP s/1000
 //
-// <checker>_nofield (fcl_nofield) is a checker with a clearance_field
-// option without its clearance test (CD, and LP at res_milli:10): what the
-// test adds or costs on each problem. CDSetup runs the scene's default
-// checker and the peer; LP every checker of surfaces (as FCL) and the
-// hypercube's.
+// CD and LP measure a checker per check in its steady state: one with a
+// clearance_field option has its field built at set-up (clearance_field=on;
+// under its default, lazy, a run builds it once its traversals have cost as
+// much, docs/DESIGN.md). <checker>_nofield (fcl_nofield) is that checker
+// without its clearance test (CD, and LP at res_milli:10): what the test
+// adds or costs on each problem. CDSetup runs the scene's default checker
+// with its default options, and the peer; LP every checker of surfaces (as
+// FCL) and the hypercube's.
 // Scenarios are the paper's four and the OMPL.app-format problems of data/
 // (cfg:<name>). Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
 // the scene has the shapes they need, hypercube on the hypercube. Poses are
@@ -133,14 +136,19 @@ std::string nofield_base(const std::string& name) {
   return entry != nullptr && entry->info.option("clearance_field") != nullptr ? base : "";
 }
 
-std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::string& name) {
+// The checker under `name`, in its steady state (a clearance field built at
+// set-up) or, for `as_set_up`, with the registry's defaults.
+std::unique_ptr<Checker> make_bench_checker(const Problem& problem, const std::string& name, bool as_set_up = false) {
   if (name == kPeer) return std::make_unique<peers::OmplAppFclChecker>(*problem.scene);
+  CheckerOptions options;
   if (const std::string base = nofield_base(name); !base.empty()) {  // the traversal alone
-    CheckerOptions options;
-    options.clearance_field = false;
+    options.clearance_field = ClearanceFieldMode::kOff;
     return problem.make_checker(base, options);
   }
-  return problem.make_checker(name);
+  const CheckerEntry* entry = checkers().find(name);
+  if (!as_set_up && entry != nullptr && entry->info.option("clearance_field") != nullptr)
+    options.clearance_field = ClearanceFieldMode::kOn;
+  return problem.make_checker(name, options);
 }
 
 // The "<name>_nofield" variants of the checkers of `problem`.
@@ -248,7 +256,7 @@ void run_setup(benchmark::State& state, const std::string& spec, const std::stri
   for (auto _ : state) {
     clear_shared_clearance_fields();
     const Problem problem = load_problem(spec);
-    std::unique_ptr<Checker> checker = make_bench_checker(problem, name);
+    std::unique_ptr<Checker> checker = make_bench_checker(problem, name, /*as_set_up=*/true);
     benchmark::DoNotOptimize(checker->valid(w.poses.data()));
   }
   clear_shared_clearance_fields();

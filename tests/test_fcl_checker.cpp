@@ -165,9 +165,11 @@ std::vector<SceneCase> scene_cases() {
 TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
   for (auto& [name, scene] : scene_cases()) {
     peers::OmplAppFclChecker peer(scene);
-    FclChecker checker(scene);
+    CheckerOptions eager;
+    eager.clearance_field = ClearanceFieldMode::kOn;
+    FclChecker checker(scene, eager);
     CheckerOptions no_field;
-    no_field.clearance_field = false;
+    no_field.clearance_field = ClearanceFieldMode::kOff;
     FclChecker plain(scene, no_field);
     const std::vector<double> poses = test::random_poses(scene, 3000, 21);
     int valid = 0;
@@ -265,7 +267,9 @@ TEST(FclChecker, ClearanceTestIsSkippedWhereItDoesNotPay) {
   const Scene dense = many_part_scene(72);
   for (const Scene* scene : {&sparse, &dense}) {
     peers::OmplAppFclChecker peer(*scene);
-    FclChecker checker(*scene);
+    CheckerOptions eager;
+    eager.clearance_field = ClearanceFieldMode::kOn;
+    FclChecker checker(*scene, eager);
     const std::vector<double> poses = random_walk(*scene, 6000, 73, 0.02);
     for (std::size_t i = 0; i < poses.size(); i += scene->state_size())
       ASSERT_EQ(checker.valid(&poses[i]), peer.valid(&poses[i]));
@@ -278,6 +282,57 @@ TEST(FclChecker, ClearanceTestIsSkippedWhereItDoesNotPay) {
       EXPECT_GT(st.narrow_phase, st.calls / 2);
     }
   }
+}
+
+// A lazy field is bought once the world traversals have cost what it costs
+// (in the gate's counted weights): never on a run too short to pay for it,
+// at the same check on every run of the same sequence, and the answers are
+// FCL's before, at and after it.
+TEST(FclChecker, LazyFieldIsBuiltOnceTraversalsHaveCostAsMuch) {
+  const Scene scene = test::spatial_scene(1, 30, 81);
+  const std::vector<double> poses = random_walk(scene, 6000, 82, 0.05);
+  const int n = scene.state_size();
+  peers::OmplAppFclChecker peer(scene);
+  CheckerOptions cheap;  // a 25^3-vertex field: priced at a few thousand traversals here
+  cheap.field_cells = 24;
+  CheckerOptions dear = cheap;  // the default budget: far more than this run spends
+  dear.field_cells = 0;
+  FclChecker lazy(scene, cheap), again(scene, cheap), never(scene, dear);
+  EXPECT_FALSE(lazy.field_built());
+  EXPECT_EQ(lazy.field_seconds(), 0.0);
+  std::size_t built_at = 0;
+  std::uint64_t lookups_before = 0;
+  for (std::size_t i = 0; i * n < poses.size(); ++i) {
+    const double* pose = &poses[i * n];
+    const bool expected = peer.valid(pose);
+    ASSERT_EQ(lazy.valid(pose), expected) << "pose " << i;
+    ASSERT_EQ(again.valid(pose), expected) << "pose " << i;
+    ASSERT_EQ(never.valid(pose), expected) << "pose " << i;
+    ASSERT_EQ(again.field_built(), lazy.field_built()) << "pose " << i;
+    if (built_at == 0 && lazy.field_built()) {
+      built_at = i + 1;
+      lookups_before = lazy.stats().field_lookups;
+    }
+  }
+  EXPECT_GT(built_at, 100u);  // not at set-up, but within the run
+  EXPECT_EQ(lookups_before, 0u);
+  EXPECT_GT(lazy.field_seconds(), 0.0);
+  EXPECT_GT(lazy.stats().field_lookups, 0u);  // and used from then on
+  EXPECT_EQ(lazy.stats().field_lookups, again.stats().field_lookups);
+  EXPECT_EQ(lazy.stats().certified_free, again.stats().certified_free);
+  EXPECT_EQ(lazy.stats().narrow_phase, again.stats().narrow_phase);
+  EXPECT_FALSE(never.field_built());
+  EXPECT_EQ(never.stats().certified_free, 0u);
+  EXPECT_EQ(never.stats().field_lookups, 0u);
+
+  CheckerOptions off;
+  off.clearance_field = ClearanceFieldMode::kOff;
+  EXPECT_FALSE(FclChecker(scene, off).field_built());
+  CheckerOptions on;
+  on.clearance_field = ClearanceFieldMode::kOn;
+  const FclChecker eager(scene, on);
+  EXPECT_TRUE(eager.field_built());
+  EXPECT_GT(eager.field_seconds(), 0.0);
 }
 
 TEST(FclChecker, EveryBoundingVolumeGivesTheSameAnswers) {
@@ -303,7 +358,7 @@ TEST(FclChecker, MarginIsTheDistanceBelowWhichRobotsCollide) {
   robot.add_box(Vec3::Constant(-0.5), Vec3::Constant(0.5));
   scene.robots = {robot, robot};
   const double state[14] = {0, 0, 0, 0, 0, 0, 1, -3, 0, 0, 0, 0, 0, 1};  // robots 2 apart: gap 2
-  for (bool field : {true, false}) {
+  for (ClearanceFieldMode field : {ClearanceFieldMode::kOn, ClearanceFieldMode::kLazy, ClearanceFieldMode::kOff}) {
     for (BvKind bv : {BvKind::kOBBRSS, BvKind::kRSS, BvKind::kKIOS}) {
       auto check = [&](double margin) {
         CheckerOptions options;

@@ -269,13 +269,13 @@ void expect_near(const std::vector<double>& got, const std::vector<double>& want
 // Answers of the FCL checker, with and without its clearance field.
 std::vector<bool> answers(const Problem& p, const std::vector<std::vector<double>>& poses) {
   std::vector<bool> out;
-  for (bool field : {true, false}) {
+  for (ClearanceFieldMode field : {ClearanceFieldMode::kOn, ClearanceFieldMode::kOff}) {
     CheckerOptions options;
     options.clearance_field = field;
     auto checker = p.make_checker("fcl", options);
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const bool valid = checker->valid(poses[i].data());
-      if (field)
+      if (field == ClearanceFieldMode::kOn)
         out.push_back(valid);
       else
         EXPECT_EQ(valid, out[i]) << "pose " << i << ": the clearance field changed the answer";

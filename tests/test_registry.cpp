@@ -102,7 +102,9 @@ TEST(CheckerRegistry, OptionsFollowTheSchema) {
   fcl.set("bv", "OBB").set("clearance_field", "off").set("field_cells", 64).set("margin", 0.25);
   const CheckerOptions o = checker_options("fcl", fcl);
   EXPECT_EQ(o.bv, BvKind::kOBB);
-  EXPECT_FALSE(o.clearance_field);
+  EXPECT_EQ(o.clearance_field, ClearanceFieldMode::kOff);
+  EXPECT_EQ(checker_options("fcl", ComponentOptions().set("clearance_field", "on")).clearance_field,
+            ClearanceFieldMode::kOn);
   EXPECT_EQ(o.field_cells, 64);
   EXPECT_EQ(o.margin, 0.25);
   const CheckerOptions defaults = checker_options("fcl", {});
@@ -128,7 +130,7 @@ TEST(CheckerRegistry, OptionsFollowTheSchema) {
   fails([&] { make_checker("hypercube", cube, with_bv, "hc"); },
         "problem 'hc': checker hypercube has no option bv (it reads: margin)");
   CheckerOptions no_field;
-  no_field.clearance_field = false;
+  no_field.clearance_field = ClearanceFieldMode::kOff;
   fails([&] { make_checker("", cube, no_field, "hc"); }, "has no option clearance_field");
   EXPECT_NO_THROW(make_checker("", cube, checker_options("hypercube", {}), "hc"));
 }

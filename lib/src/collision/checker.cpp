@@ -20,6 +20,13 @@ constexpr std::array<std::pair<BvKind, const char*>, 5> kBvNames = {{
     {BvKind::kKIOS, "kIOS"},
 }};
 
+// In the order the registry lists them: the default first.
+constexpr std::array<std::pair<ClearanceFieldMode, const char*>, 3> kFieldModeNames = {{
+    {ClearanceFieldMode::kLazy, "lazy"},
+    {ClearanceFieldMode::kOn, "on"},
+    {ClearanceFieldMode::kOff, "off"},
+}};
+
 std::string lower(std::string text) {
   std::transform(text.begin(), text.end(), text.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -47,6 +54,18 @@ std::string bv_kind_name(BvKind kind) {
   for (const auto& [k, name] : kBvNames)
     if (k == kind) return name;
   throw InputError("bv_kind_name: not a BvKind (" + std::to_string(static_cast<int>(kind)) + ")");
+}
+
+ClearanceFieldMode parse_clearance_field_mode(const std::string& text) {
+  for (const auto& [mode, name] : kFieldModeNames)
+    if (text == name) return mode;
+  throw InputError("unknown clearance field mode '" + text + "': expected lazy, on or off");
+}
+
+std::string clearance_field_mode_name(ClearanceFieldMode mode) {
+  for (const auto& [m, name] : kFieldModeNames)
+    if (m == mode) return name;
+  throw InputError("clearance_field_mode_name: not a mode (" + std::to_string(static_cast<int>(mode)) + ")");
 }
 
 }  // namespace nncd

@@ -56,12 +56,13 @@ std::vector<OptionSpec> fcl_options() {
            bv_kind_names(), "OBBRSS"},
           {"clearance_field",
            OptionSpec::Type::kChoice,
-           "clear robots far from every obstacle by a distance grid (exact; off: FCL on every check)",
+           "clear robots far from every obstacle by a distance grid, exact (lazy: built once FCL's traversals "
+           "have cost as much; on: at set-up; off: FCL on every check)",
            0,
            0,
            false,
-           {"on", "off"},
-           "on"},
+           {"lazy", "on", "off"},
+           "lazy"},
           {"field_cells",
            OptionSpec::Type::kInt,
            "cells of the distance grid along its longest side (0: a twelfth of the smallest robot)",
@@ -185,7 +186,7 @@ CheckerOptions checker_options(std::string_view name, const ComponentOptions& gi
   options.margin = resolved.real("margin");
   if (entry.info.option("bv") != nullptr) {
     options.bv = parse_bv_kind(resolved.choice("bv"));
-    options.clearance_field = resolved.choice("clearance_field") == "on";
+    options.clearance_field = parse_clearance_field_mode(resolved.choice("clearance_field"));
     options.field_cells = static_cast<int>(resolved.integer("field_cells"));
   }
   return options;

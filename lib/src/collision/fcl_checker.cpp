@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <fcl/fcl.h>
@@ -35,9 +36,9 @@ constexpr std::size_t kProbeVertices = 64;
 // The clearance field's budget: 1M vertices, 2 MB, a core's L2 cache here.
 constexpr double kFieldVertices = 1e6;
 
-// The vertices the field may have so that set-up stays bounded: building it
-// may cost up to 0.3 s of set-up in all, or 40% of what FCL's own model
-// building costs, whichever allows more. Both costs are estimated from
+// The vertices the field may have so that its price stays bounded: building
+// it may cost up to 0.3 s in all, or 40% of what FCL's own model building
+// costs, whichever allows more (lazily built, it is paid for by then). Both costs are estimated from
 // counts (per world triangle: about 5 us for FCL's OBBRSS build, 1.2 us for
 // the field's exact band; 0.08 us per field vertex, measured on x86-64), so
 // the choice, and with it every answer's path, is the same on every machine.
@@ -46,6 +47,12 @@ double field_vertex_budget(const TriangleMesh& world) {
   const double fcl_seconds = 5e-6 * triangles;
   const double allowed = std::max(0.3 - fcl_seconds, 0.4 * fcl_seconds);
   return std::clamp((allowed - 1.2e-6 * triangles) / 8e-8, 6.4e4, kFieldVertices);
+}
+
+// What building a field of `vertices` over `world` costs, in ns, from the
+// same per-count constants.
+double field_build_ns(const TriangleMesh& world, double vertices) {
+  return 1.2e3 * static_cast<double>(world.triangle_count()) + 80.0 * vertices;
 }
 
 template <class BV>
@@ -99,6 +106,8 @@ struct FclChecker::Impl {
   virtual bool valid(const double* state, CheckStats& stats) = 0;
   int state_size = 0;
   double setup_seconds = 0.0;
+  double field_seconds = 0.0;  // building the clearance field, wherever it happened
+  virtual bool field_built() const = 0;
 };
 
 namespace {
@@ -111,7 +120,8 @@ class FclImpl final : public FclChecker::Impl {
   using DistanceNode = typename OrientedNodes<BV>::Distance;
   static constexpr bool kOriented = std::is_same_v<BV, fcl::OBBRSSd> || std::is_same_v<BV, fcl::OBBd>;
 
-  FclImpl(const Scene& scene, const CheckerOptions& options) : margin_(options.margin) {
+  FclImpl(const Scene& scene, const CheckerOptions& options)
+      : field_cells_(options.field_cells), margin_(options.margin) {
     if (!(margin_ >= 0.0) || !std::isfinite(margin_)) throw InputError("fcl checker: margin must be >= 0");
     if (margin_ > 0.0 && std::is_void_v<DistanceNode>)
       throw InputError("fcl checker: a margin needs distance queries, which FCL has for OBBRSS, RSS and kIOS only");
@@ -144,43 +154,16 @@ class FclImpl final : public FclChecker::Impl {
     poses_.resize(scene.robots.size());
     gates_.resize(scene.robots.size());
 
-    if (options.clearance_field && world_) {
-      // The grid covers every place a robot point can be; its cells are a
-      // twelfth of the smallest robot (so a robot near an obstacle still has
-      // spheres the field can clear), coarser only past the vertex budget.
-      double smallest = std::numeric_limits<double>::infinity();
-      Eigen::AlignedBox3d robot_z;
-      for (const Geometry& robot : scene.robots) {
-        smallest = std::min(smallest, robot.mesh.bounding_box().sizes().maxCoeff());
-        robot_z.extend(robot.mesh.bounding_box());
-      }
-      Eigen::AlignedBox3d region = scene.bounds;
-      region.min().array() -= reach + margin_;
-      region.max().array() += reach + margin_;
-      if (scene.pose == PoseKind::kPlanar) {  // bodies stay at their own heights
-        region.min().z() = robot_z.min().z() - margin_;
-        region.max().z() = robot_z.max().z() + margin_;
-      }
-      double spacing = smallest / 12.0;
-      if (options.field_cells > 0) {
-        spacing = region.sizes().maxCoeff() / options.field_cells;
-      } else {
-        const Vec3 size = region.sizes().array() + 2.0 * spacing;
-        spacing = std::max(spacing, std::cbrt(size.prod() / field_vertex_budget(scene.obstacles.mesh)));
-      }
-      region.min().array() -= spacing;
-      region.max().array() += spacing;
-      // Far bounds are cheap (clearance_field.hpp): cap at the robot's reach,
-      // so that one lookup can clear a whole robot.
-      const double cap = reach + margin_ + 2.0 * spacing;
-      const int cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
-      field_ = shared_clearance_field(scene.obstacles.mesh, region, cells, cap);
-      use_field_ = true;
+    if (options.clearance_field != ClearanceFieldMode::kOff && world_) {
+      plan_field(scene, reach);
       for (const Geometry& robot : scene.robots) parts_.push_back(surface_parts(robot.mesh));
+      if (options.clearance_field == ClearanceFieldMode::kOn) build_field();
     }
     request_.num_max_contacts = 1;
     request_.enable_contact = false;
   }
+
+  bool field_built() const override { return use_field_; }
 
   bool valid(const double* state, CheckStats& stats) override {
     return detail::check_in_order(
@@ -219,7 +202,66 @@ class FclImpl final : public FclChecker::Impl {
       return true;
     }
     ++stats.narrow_phase;
-    return counted_contact(r, -1, margin_, stats);
+    detail::TraversalCounts counts;
+    const bool touch = in_contact(r, -1, margin_, counts);
+    add_counts(counts, stats);
+    paid_traversal(counts);
+    return touch;
+  }
+
+  // The field this checker would use, and what building it costs. The grid
+  // covers every place a robot point can be; its cells are a twelfth of the
+  // smallest robot (so a robot near an obstacle still has spheres the field
+  // can clear), coarser only past the vertex budget.
+  void plan_field(const Scene& scene, double reach) {
+    FieldPlan plan;
+    double smallest = std::numeric_limits<double>::infinity();
+    Eigen::AlignedBox3d robot_z;
+    for (const Geometry& robot : scene.robots) {
+      smallest = std::min(smallest, robot.mesh.bounding_box().sizes().maxCoeff());
+      robot_z.extend(robot.mesh.bounding_box());
+    }
+    Eigen::AlignedBox3d region = scene.bounds;
+    region.min().array() -= reach + margin_;
+    region.max().array() += reach + margin_;
+    if (scene.pose == PoseKind::kPlanar) {  // bodies stay at their own heights
+      region.min().z() = robot_z.min().z() - margin_;
+      region.max().z() = robot_z.max().z() + margin_;
+    }
+    double spacing = smallest / 12.0;
+    if (field_cells_ > 0) {
+      spacing = region.sizes().maxCoeff() / field_cells_;
+    } else {
+      const Vec3 size = region.sizes().array() + 2.0 * spacing;
+      spacing = std::max(spacing, std::cbrt(size.prod() / field_vertex_budget(scene.obstacles.mesh)));
+    }
+    region.min().array() -= spacing;
+    region.max().array() += spacing;
+    plan.region = region;
+    // Far bounds are cheap (clearance_field.hpp): cap at the robot's reach,
+    // so that one lookup can clear a whole robot.
+    plan.cap = reach + margin_ + 2.0 * spacing;
+    plan.cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
+    const Vec3 dims = (region.sizes() / spacing).array().ceil() + 1.0;
+    plan.cost = field_build_ns(scene.obstacles.mesh, dims.prod());
+    plan.world = std::make_shared<const TriangleMesh>(scene.obstacles.mesh);
+    field_plan_ = std::move(plan);
+  }
+
+  void build_field() {
+    const auto start = std::chrono::steady_clock::now();
+    field_ = shared_clearance_field(*field_plan_->world, field_plan_->region, field_plan_->cells, field_plan_->cap);
+    field_plan_.reset();
+    use_field_ = true;
+    field_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
+
+  // A traversal of robot r against the world ran: under a lazy field, it
+  // counts towards the field's price (in the gate's weights, about ns).
+  void paid_traversal(const detail::TraversalCounts& counts) {
+    if (!field_plan_) return;
+    traversals_cost_ += detail::FieldGate::cost(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
+    if (traversals_cost_ >= field_plan_->cost) build_field();
   }
 
   enum class Verdict { kFree, kContact, kUnknown };
@@ -368,10 +410,14 @@ class FclImpl final : public FclChecker::Impl {
   bool counted_contact(int i, int j, double margin, CheckStats& stats) {
     detail::TraversalCounts counts;
     const bool touch = in_contact(i, j, margin, counts);
+    add_counts(counts, stats);
+    return touch;
+  }
+
+  static void add_counts(const detail::TraversalCounts& counts, CheckStats& stats) {
     stats.sphere_rejects += counts.sphere_rejects;
     stats.box_tests += counts.box_tests;
     stats.triangle_tests += counts.triangle_tests;
-    return touch;
   }
 
   bool in_contact(int i, int j, double margin, detail::TraversalCounts& counts) {
@@ -450,6 +496,17 @@ class FclImpl final : public FclChecker::Impl {
   std::vector<std::vector<SurfacePart>> parts_;  // per robot, per surface component
   std::shared_ptr<const ClearanceField> field_;  // shared by every checker of this world
   bool use_field_ = false;
+  // The field not built yet (lazy): what it will be, and its estimated price.
+  struct FieldPlan {
+    std::shared_ptr<const TriangleMesh> world;
+    Eigen::AlignedBox3d region;
+    int cells = 0;
+    double cap = 0.0;
+    double cost = 0.0;  // ns, as field_build_ns()
+  };
+  std::optional<FieldPlan> field_plan_;
+  double traversals_cost_ = 0.0;  // world traversals so far, in FieldGate's weights
+  int field_cells_ = 0;
   std::vector<detail::FieldGate> gates_;  // per robot: whether its clearance test pays
   double margin_;
   std::vector<Eigen::Isometry3d> poses_;
@@ -490,5 +547,9 @@ int FclChecker::state_size() const { return impl_->state_size; }
 bool FclChecker::valid(const double* state) { return impl_->valid(state, stats_); }
 
 double FclChecker::setup_seconds() const { return impl_->setup_seconds; }
+
+double FclChecker::field_seconds() const { return impl_->field_seconds; }
+
+bool FclChecker::field_built() const { return impl_->field_built(); }
 
 }  // namespace nncd

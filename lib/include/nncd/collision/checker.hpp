@@ -30,6 +30,17 @@ struct CheckStats {
 /// The bounding volume of FCL's BVH models (FCL's BVHModel<BV>).
 enum class BvKind { kOBBRSS, kOBB, kRSS, kAABB, kKIOS };
 
+/// When the FCL checker builds its clearance field (docs/DESIGN.md, "The
+/// FCL checker"): never (every check runs FCL's traversal); at set-up; or
+/// lazily, once the traversals it could have saved have cost as much as
+/// building it (the first answer comes at FCL's own set-up cost, and a run
+/// pays at most twice what the better of the other two would have).
+enum class ClearanceFieldMode { kOff, kOn, kLazy };
+
+/// "off", "on", "lazy"; InputError otherwise.
+ClearanceFieldMode parse_clearance_field_mode(const std::string& text);
+std::string clearance_field_mode_name(ClearanceFieldMode mode);
+
 /// Options of the checkers, each field an option of the registry's schema
 /// (collision/checker_registry.hpp: margin for every checker, the rest for
 /// fcl); checker_options() fills it from `key=value` texts, and make_checker
@@ -43,8 +54,8 @@ struct CheckerOptions {
   BvKind bv = BvKind::kOBBRSS;
   /// FCL: clear robots far from every obstacle without a narrow phase, by a
   /// sphere tree of each robot against a distance grid of the world. Exact:
-  /// the answer is the one FCL alone gives; off, every check runs FCL.
-  bool clearance_field = true;
+  /// the answer is the one FCL alone gives whatever the mode.
+  ClearanceFieldMode clearance_field = ClearanceFieldMode::kLazy;
   /// FCL: cells of the distance grid along its longest side; 0 (default):
   /// cells a twelfth of the smallest robot, within 1M vertices (2 MB).
   int field_cells = 0;

@@ -36,8 +36,14 @@ class FclChecker final : public Checker {
   int state_size() const override;
   bool valid(const double* state) override;
 
-  /// Seconds spent building the models and the clearance field.
+  /// Seconds the constructor took: the models, and the clearance field when
+  /// it is built at set-up (clearance_field=on).
   double setup_seconds() const;
+  /// Seconds spent building the clearance field (0 until it is built).
+  double field_seconds() const;
+  /// Whether the clearance field is in use: at once under
+  /// clearance_field=on, after enough traversals under lazy, never under off.
+  bool field_built() const;
 
   struct Impl;  // one per bounding-volume type, in fcl_checker.cpp
 
