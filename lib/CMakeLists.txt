@@ -49,7 +49,7 @@ nncd_target_defaults(nncd_collision)
 
 # nncd::local: the discrete local planner and the inflation it needs.
 add_library(nncd_local STATIC src/local/inflation.cpp)
-target_link_libraries(nncd_local PUBLIC nncd_collision)
+target_link_libraries(nncd_local PUBLIC nncd_collision nncd_space)
 nncd_target_defaults(nncd_local)
 
 # nncd::io: reading states, meshes and problems; writing results.

@@ -749,8 +749,9 @@ TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
   EXPECT_NE(bad.err.find(b + ":3"), std::string::npos) << bad.err;
 }
 
-// --inflate: the margin is L * segment / 2, so it doubles with --res, and the
-// path found with it is valid for the real robot checked finely.
+// --inflate: the margin is linear in --res (resolution_inflation_margin), so
+// it doubles with it, and the path found with it is valid for the real robot
+// checked finely.
 TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   const auto plan = [](const std::string& res, const std::string& n) {
     const CliResult r = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", n,
@@ -758,7 +759,7 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
     EXPECT_EQ(r.code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
-  const auto coarse = plan("0.004", "2"), fine = plan("0.002", "1000");
+  const auto coarse = plan("0.004", "2"), fine = plan("0.002", "2000");
   const double margin = fine["margin"].get<double>();
   EXPECT_GT(margin, 0.0);
   EXPECT_NEAR(coarse["margin"].get<double>(), 2 * margin, 1e-12);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/local/discrete_motion.hpp"
@@ -106,6 +108,47 @@ TEST(DiscreteMotionValidator, ResolutionIsAFractionOfTheExtent) {
   EXPECT_THROW(DiscreteMotionValidator(square, checker, MotionSpacing::step(0.0)), std::invalid_argument);
 }
 
+// Under a resolution, OMPL's CompoundStateSpace::validSegmentCount: the
+// largest count of the components, each its own distance over f times its
+// own extent. A turn is checked at the rotation's resolution in a large
+// workspace (one count from the weighted sum would check a 0.6 rad turn of
+// a 100-unit world at its ends alone); a single-atom space and a STEP keep
+// the one count of the whole distance.
+TEST(DiscreteMotionValidator, ResolutionCountsEveryAtomAsOmplsCompoundSpaces) {
+  auto se3 = make_se3();
+  se3.part<0>().set_bounds({0, 0, 0}, {60, 80, 1e-9});  // translation extent 100
+  RecordingChecker checker;
+  DiscreteMotionValidator lp(se3, checker, MotionSpacing::resolution(0.01));
+  const double rot = 0.3;  // SO(3) distance acos|q1.q2|: half the turn angle
+  const double a[7] = {10, 10, 0, 0, 0, 0, 1};
+  const double turned[7] = {10, 10, 0, 0, 0, std::sin(rot), std::cos(rot)};
+  EXPECT_EQ(lp.segment_count(a, turned), static_cast<int>(std::ceil(rot / (0.01 * std::numbers::pi / 2))));  // 20
+  const double moved[7] = {40, 50, 0, 0, 0, 0, 1};  // 50 units: half the extent
+  EXPECT_EQ(lp.segment_count(a, moved), 50);
+  const double both[7] = {40, 50, 0, 0, 0, std::sin(rot), std::cos(rot)};
+  EXPECT_EQ(lp.segment_count(a, both), 50);
+  EXPECT_TRUE(lp.valid_motion(a, turned));
+  EXPECT_EQ(checker.seen.size(), 20u);
+  // The weighted sum's single count would be ceil(0.3 / (0.01 x (100 + pi/2))) = 1.
+  DiscreteMotionValidator by_step(se3, checker, MotionSpacing::step(0.01 * se3.extent()));
+  EXPECT_EQ(by_step.segment_count(a, turned), 1);
+  // Two robots: the largest count of the four atoms.
+  Power<SE3> two(se3, 2);
+  DiscreteMotionValidator lp2(two, checker, MotionSpacing::resolution(0.01));
+  double a2[14], b2[14];
+  std::copy(a, a + 7, a2), std::copy(a, a + 7, a2 + 7);
+  std::copy(moved, moved + 7, b2), std::copy(turned, turned + 7, b2 + 7);
+  EXPECT_EQ(lp2.segment_count(a2, b2), 50);
+  std::copy(a, a + 7, b2);
+  EXPECT_EQ(lp2.segment_count(a2, b2), 20);
+  // SE(2): the angle's extent is pi.
+  SE2 se2 = make_se2();
+  se2.part<0>().set_bounds({0, 0}, {60, 80});
+  DiscreteMotionValidator lp_planar(se2, checker, MotionSpacing::resolution(0.01));
+  const double p[3] = {1, 1, 0}, q[3] = {1, 1, 0.5};
+  EXPECT_EQ(lp_planar.segment_count(p, q), static_cast<int>(std::ceil(0.5 / (0.01 * std::numbers::pi))));
+}
+
 // L bounds the displacement of every robot vertex per unit of distance, and
 // is reached within a factor of 2 by some motion.
 TEST(Inflation, DisplacementPerDistanceBoundsEveryVertex) {
@@ -177,6 +220,57 @@ TEST(Inflation, InflatedCoarseChecksAreSafe) {
   EXPECT_GT(valid, 50);
   // Without the inflation the same coarse spacing does miss collisions.
   EXPECT_GT(missed, 0);
+}
+
+// The same at a coarse resolution, each atom divided at its own (as OMPL
+// does): resolution_inflation_margin() keeps every motion the coarse check
+// passes valid for the real robots checked a hundred times finer, and is far
+// below the metric's worst case in a large workspace.
+TEST(Inflation, ResolutionMarginKeepsCoarseChecksSafe) {
+  for (const Scene& scene : {test::spatial_scene(1, 25, 63), test::planar_scene(1, 25, 64)}) {
+    const bool planar = scene.pose == PoseKind::kPlanar;
+    const auto run = [&](const auto& space, double translation_extent) {
+      const double coarse = 0.05;
+      CheckerOptions inflated;
+      inflated.margin = resolution_inflation_margin(scene, coarse, translation_extent);
+      EXPECT_LT(inflated.margin,
+                inflation_margin(displacement_per_distance(scene, 1.0, planar ? 0.5 : 1.0), coarse * space.extent()));
+      FclChecker fat(scene, inflated), thin(scene);
+      DiscreteMotionValidator coarse_lp(space, fat, MotionSpacing::resolution(coarse));
+      DiscreteMotionValidator fine_lp(space, thin, MotionSpacing::resolution(coarse / 100));
+      DiscreteMotionValidator unsafe_lp(space, thin, MotionSpacing::resolution(coarse));
+      const int n = space.state_size();
+      const std::vector<double> poses = test::random_poses(scene, 3000, 65, 0.0);
+      int valid = 0, missed = 0;
+      std::vector<double> near(static_cast<std::size_t>(n));
+      for (int i = 0; i + 1 < 3000; i += 2) {
+        const double* a = &poses[static_cast<std::size_t>(i * n)];
+        const double* b = &poses[static_cast<std::size_t>((i + 1) * n)];
+        space.interpolate(a, b, 0.08, near.data());
+        if (!thin.valid(a)) continue;
+        const bool truth = fine_lp.valid_motion(a, near.data());
+        missed += unsafe_lp.valid_motion(a, near.data()) && !truth;
+        if (!fat.valid(a)) continue;
+        if (coarse_lp.valid_motion(a, near.data())) {
+          ++valid;
+          ASSERT_TRUE(truth) << (planar ? "SE(2)" : "SE(3)") << " motion " << i;
+        }
+      }
+      EXPECT_GT(valid, 50);
+      EXPECT_GT(missed, 0);
+    };
+    if (planar) {
+      SE2 se2 = make_se2();
+      const Vec3 lo = scene.bounds.min(), hi = scene.bounds.max();
+      se2.part<0>().set_bounds({lo.x(), lo.y()}, {hi.x(), hi.y()});
+      run(se2, (hi - lo).head<2>().norm());
+    } else {
+      SE3 se3 = make_se3();
+      const Vec3 lo = scene.bounds.min(), hi = scene.bounds.max();
+      se3.part<0>().set_bounds({lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()});
+      run(se3, (hi - lo).norm());
+    }
+  }
 }
 
 }  // namespace

@@ -29,9 +29,11 @@
 
 #include "alloc_counter.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/local/discrete_motion.hpp"
 #include "nncd/ompl/collision_checker.hpp"
 #include "nncd/ompl/profile.hpp"
 #include "nncd/scenario/omplapp_problem.hpp"
+#include "nncd/scenario/problem_space.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "peers/omplapp_fcl.hpp"
 
@@ -341,6 +343,25 @@ TEST(OmplSceneMotionValidator, ChecksTheStatesOfOmplsDiscreteMotionValidatorInIt
       valid += got;
     }
     EXPECT_EQ(state_differences, 0);
+    // nncd's own local planner (its planners' LP) divides every motion into
+    // OMPL's validSegmentCount: on SE(2), SE(3) and their powers, the
+    // largest count of the components.
+    int count_differences = 0, turns_counted = 0;
+    nncd::with_problem_space(p, [&](const auto& space) {
+      struct Always {
+        bool valid(const double*) { return true; }
+      } always;
+      nncd::DiscreteMotionValidator lp(
+          space, always, nncd::MotionSpacing::resolution(si->getStateSpace()->getLongestValidSegmentFraction()));
+      for (const auto& [a, b] : motions) {
+        const unsigned want = si->getStateSpace()->validSegmentCount(a, b);
+        const std::vector<double> va = values_of(*si->getStateSpace(), a), vb = values_of(*si->getStateSpace(), b);
+        count_differences += lp.segment_count(va.data(), vb.data()) != static_cast<int>(want);
+        turns_counted += want > std::ceil(space.distance(va.data(), vb.data()) / lp.segment_length());
+      }
+    });
+    EXPECT_EQ(count_differences, 0);
+    EXPECT_GT(turns_counted, 0);  // motions the weighted sum alone would divide more coarsely
     EXPECT_GE(valid, kMotions / 5);
     EXPECT_GE(kMotions - valid, kMotions / 5);
     EXPECT_GE(interior_last_valid, 10);

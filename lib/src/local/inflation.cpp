@@ -1,6 +1,7 @@
 #include "nncd/local/inflation.hpp"
 
 #include <algorithm>
+#include <numbers>
 #include <stdexcept>
 
 namespace nncd {
@@ -17,6 +18,14 @@ double displacement_per_distance(const Scene& scene, double translation_weight, 
   // A power's distance is w times the sum over robots: each robot's own
   // distance is at most the whole divided by w.
   return std::max(1.0 / translation_weight, per_rotation / rotation_weight) / power_weight;
+}
+
+double resolution_inflation_margin(const Scene& scene, double fraction, double translation_extent) {
+  if (!(fraction > 0.0 && translation_extent >= 0.0))
+    throw std::invalid_argument("resolution_inflation_margin: fraction must be positive");
+  double reach = 0.0;
+  for (const Geometry& robot : scene.robots) reach = std::max(reach, robot.mesh.radius_about(Vec3::Zero()));
+  return 0.5 * fraction * (translation_extent + std::numbers::pi * reach);
 }
 
 }  // namespace nncd

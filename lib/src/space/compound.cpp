@@ -4,6 +4,11 @@
 
 namespace nncd {
 
+double CompoundSpace::atom_distance(std::size_t i, const double* a, const double* b) const {
+  const int off = atoms_[i].offset;
+  return std::visit([&](const auto& part) { return part.distance(a + off, b + off); }, parts_[i]);
+}
+
 CompoundSpace::CompoundSpace(std::vector<Atom> atoms) : atoms_(std::move(atoms)) {
   if (atoms_.empty()) throw std::invalid_argument("CompoundSpace: no atoms");
   int offset = 0;

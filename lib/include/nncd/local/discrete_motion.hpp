@@ -1,20 +1,31 @@
 #pragma once
 // LP, the local planner: a motion a -> b is valid when every state checked
-// along it is. States are checked at a spacing of STEP (an absolute length)
-// or of a resolution (a fraction of the space's extent, OMPL's
-// longest-valid-segment fraction, default 0.01), in the order of OMPL's
-// DiscreteMotionValidator: `a` is assumed valid, `b` is checked first, then
-// the interior states i/n by bisection (the middle of the whole, then the
-// middles of the halves, breadth first), stopping at the first invalid one.
+// along it is. States are checked at a spacing of STEP (an absolute length
+// of C-space distance) or of a resolution (OMPL's longest-valid-segment
+// fraction, default 0.01), in the order of OMPL's DiscreteMotionValidator:
+// `a` is assumed valid, `b` is checked first, then the interior states i/n
+// by bisection (the middle of the whole, then the middles of the halves,
+// breadth first), stopping at the first invalid one.
+//
+// n is OMPL's validSegmentCount. Under a resolution f, OMPL's compound
+// spaces (SE(2), SE(3), their products) take the largest count of their
+// components, each its own distance over f times its own extent; so does
+// this, over the space's atoms. A rotation is then checked every f x pi/2
+// (SO(3)) or f x pi (SO(2)) whatever the size of the workspace, where one
+// count from the weighted sum would let a turn of the robot go unchecked
+// in a large world (docs/DESIGN.md, "Local planner").
 // Every CD call made here is counted as CD inside LP; the caller may label
 // motions (RRT*'s LP-A on extension, LP-B on rewiring) to count them apart.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
+#include "nncd/space/compound.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -56,13 +67,29 @@ class DiscreteMotionValidator {
         scratch_(static_cast<std::size_t>(space.state_size())) {
     if (!(segment_ > 0.0) || !std::isfinite(segment_))
       throw std::invalid_argument("DiscreteMotionValidator: the spacing must be a positive length");
+    std::vector<Atom> atoms = space.atoms();
+    if (spacing.mode == MotionSpacing::Mode::kResolution && atoms.size() > 1) {
+      for (const Atom& atom : atoms) atom_segments_.push_back(1.0 / (spacing.value * atom.extent()));
+      atoms_.emplace(std::move(atoms));
+    }
   }
 
+  /// The longest segment in C-space distance: STEP, or f times the extent
+  /// (the whole rule in a space of one atom; in one of several, each atom
+  /// has its own, f times its extent).
   double segment_length() const { return segment_; }
 
-  /// OMPL's validSegmentCount: ceil(distance / segment length); 0 when a == b.
+  /// OMPL's validSegmentCount: ceil(distance / segment length), or under a
+  /// resolution in a space of several atoms the largest such count of its
+  /// atoms; 0 when a == b.
   int segment_count(const double* a, const double* b) const {
-    const double n = std::ceil(space_.distance(a, b) / segment_);
+    double n = 0.0;
+    if (atoms_) {
+      for (std::size_t i = 0; i < atom_segments_.size(); ++i)
+        n = std::max(n, std::ceil(atoms_->atom_distance(i, a, b) * atom_segments_[i]));
+    } else {
+      n = std::ceil(space_.distance(a, b) / segment_);
+    }
     if (!(n < 1e9)) throw std::invalid_argument("DiscreteMotionValidator: motion needs too many checks");
     return static_cast<int>(n);
   }
@@ -106,6 +133,8 @@ class DiscreteMotionValidator {
   const S& space_;
   C& checker_;
   double segment_;
+  std::optional<CompoundSpace> atoms_;  // the space atom by atom, under a resolution with several atoms
+  std::vector<double> atom_segments_;   // per atom: 1 / (f x its extent)
   std::vector<double> scratch_;
   std::vector<std::array<int, 2>> queue_;
   MotionStats stats_;

@@ -24,4 +24,17 @@ inline double inflation_margin(double displacement_per_distance, double segment_
   return 0.5 * displacement_per_distance * segment_length;
 }
 
+/// The margin that makes motions checked at a resolution `fraction` safe
+/// when, as OMPL does, every atom of the space gets its own count of
+/// segments (local/discrete_motion.hpp). Every state between two checked
+/// ones is then within half a segment of one in each atom: its translation
+/// within fraction x translation_extent / 2 (the largest Euclidean atom's
+/// extent), its rotation within fraction x pi / 2 (SO(2), distance the
+/// angle) or fraction x pi / 4 (SO(3), distance half the angle), which moves
+/// a point at radius R by at most R times the angle: so
+/// fraction / 2 x (translation_extent + pi R), R the largest robot radius.
+/// Far below the metric's worst case (inflation_margin) in a large
+/// workspace, where a step of the weighted sum may be all rotation.
+double resolution_inflation_margin(const Scene& scene, double fraction, double translation_extent);
+
 }  // namespace nncd

@@ -1,10 +1,13 @@
 #pragma once
 // The inflation that makes a Problem's discrete local planner safe (paper
-// Sec. 4.4, used by its Fig. 8): L, the largest displacement of a robot point
-// per unit of C-space distance in the space with_problem_space() plans in,
-// and the margin L * segment / 2 for the LP's spacing there. Header-only
-// over local/inflation.hpp: link nncd::local.
+// Sec. 4.4, used by its Fig. 8). Under a resolution, where the LP divides
+// each atom of the space at its own resolution (as OMPL), the margin of
+// resolution_inflation_margin(); under a STEP, L * STEP / 2 with L the
+// largest displacement of a robot point per unit of C-space distance in the
+// space with_problem_space() plans in. Header-only over local/inflation.hpp:
+// link nncd::local.
 
+#include <algorithm>
 #include <type_traits>
 
 #include "nncd/core/error.hpp"
@@ -25,6 +28,12 @@ inline double problem_inflation_margin(const Problem& problem, const MotionSpaci
     using S = std::decay_t<decltype(space)>;
     double l = 1.0;
     if constexpr (!std::is_same_v<S, RealVector>) {
+      if (spacing.mode == MotionSpacing::Mode::kResolution) {
+        double translation_extent = 0.0;
+        for (const Atom& atom : space.atoms())
+          if (!atom.compact()) translation_extent = std::max(translation_extent, atom.extent());
+        return resolution_inflation_margin(*problem.scene, spacing.value, translation_extent);
+      }
       const auto& w = space.copy().weights();
       l = displacement_per_distance(*problem.scene, w[0], w[1], space.weight());
     }

@@ -30,6 +30,10 @@ class CompoundSpace {
 
   const std::vector<Atom>& atom_list() const { return atoms_; }
 
+  /// The distance between a and b in atom i alone, unweighted (out of
+  /// line: its callers count segments once per motion, not per distance).
+  double atom_distance(std::size_t i, const double* a, const double* b) const;
+
   int dimension() const { return dimension_; }
   int state_size() const { return state_size_; }
 
