@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -23,7 +24,15 @@ class SO3 {
 
   double distance(const double* a, const double* b) const { return std::acos(std::min(1.0, std::abs(dot(a, b)))); }
 
-  double distance_within(const double* a, const double* b, double) const { return distance(a, b); }
+  /// Past the bound without the acos where the chord shows it: acos(x) >=
+  /// sqrt(2 (1 - x)) (2 sin(theta / 2) <= theta), and 1 - x is exact for x
+  /// in [0.5, 1]. The factor 1 + 1e-9 on the squared bound keeps every
+  /// distance within the bound (up to acos's rounding) on the exact path.
+  double distance_within(const double* a, const double* b, double bound) const {
+    const double x = std::min(1.0, std::abs(dot(a, b)));
+    if (2.0 * (1.0 - x) > bound * bound * (1.0 + 1e-9)) return std::numeric_limits<double>::infinity();
+    return std::acos(x);
+  }
 
   /// Slerp along the shorter arc: b is replaced by -b when q.b < 0, so the
   /// path never takes the long way round the double cover.
