@@ -20,15 +20,27 @@
 // insert, nearest, R-NN, from an empty index) on the development machine,
 // and the same tool fits them on any other.
 //
-// Exact: each answer is the active structure's, which is the oracle's.
+// While it scans, a space with an SO(3) atom scans with distance_within
+// against the best distance so far (nearest, k-NN) or the radius: the
+// chord of SO(3) then sets most states aside without their acos, which is
+// most of such a distance's cost (space/so3.hpp). Other spaces scan with
+// plain distances, which are as cheap as the bounded ones there.
+//
+// Exact: each answer is the active structure's, which is the oracle's, or
+// the oracle's by the same comparisons (a bounded distance is the distance
+// whenever it can matter).
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "nncd/nn/index.hpp"
+#include "nncd/nn/k_best.hpp"
 #include "nncd/nn/kd_tree.hpp"
 #include "nncd/nn/linear.hpp"
 
@@ -56,6 +68,7 @@ class AutoIndex final : public NearestNeighbors {
         space_(std::move(space)),
         options_(options),
         crossover_(auto_crossover(options, space_.dimension())),
+        bounded_scan_(has_rotation3(space_)),
         linear_(space_, store) {}
 
   std::string name() const override { return "auto"; }
@@ -84,12 +97,15 @@ class AutoIndex final : public NearestNeighbors {
   void list(std::vector<Id>& out) const override { active().list(out); }
 
   std::optional<Neighbor> nearest(const double* q) const override {
+    if (scans_bounded()) return scan_nearest(q);
     return answer([&](const auto& index) { return index.nearest(q); });
   }
   void nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const override {
+    if (scans_bounded()) return scan_nearest_k(q, k, out);
     answer([&](const auto& index) { index.nearest_k(q, k, out); });
   }
   void within(const double* q, double r, std::vector<Neighbor>& out) const override {
+    if (scans_bounded()) return scan_within(q, r, out);
     answer([&](const auto& index) { index.within(q, r, out); });
   }
   void all_pairs_within(double r, std::vector<NeighborPair>& out) const override {
@@ -123,6 +139,56 @@ class AutoIndex final : public NearestNeighbors {
     return query(std::as_const(index));
   }
 
+  static bool has_rotation3(const S& space) {
+    for (const Atom& atom : space.atoms())
+      if (atom.kind == AtomKind::kSO3) return true;
+    return false;
+  }
+  bool scans_bounded() const { return bounded_scan_ && !tree_; }
+
+  // The linear scan's answers, by bounded distances (the header).
+  std::optional<Neighbor> scan_nearest(const double* q) const {
+    std::optional<Neighbor> best;
+    double bound = std::numeric_limits<double>::infinity();
+    const std::span<const Id> ids = linear_.ids();
+    for (Id id : ids) {
+      const double d = space_.distance_within(q, store()[id], bound);
+      if (d > bound) continue;
+      const Neighbor n{id, d};
+      if (!best || closer(n, *best)) {
+        best = n;
+        bound = d;
+      }
+    }
+    stats_.dist_evals += ids.size();
+    stats_.reported += best.has_value();
+    return best;
+  }
+  void scan_nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const {
+    KBest best(k, out);
+    const std::span<const Id> ids = linear_.ids();
+    if (k > 0)
+      for (Id id : ids) {
+        const double bound = best.bound();
+        const double d = space_.distance_within(q, store()[id], bound);
+        if (d <= bound) best.offer(id, d);
+      }
+    best.finish();
+    stats_.dist_evals += k > 0 ? ids.size() : 0;
+    stats_.reported += out.size();
+  }
+  void scan_within(const double* q, double r, std::vector<Neighbor>& out) const {
+    out.clear();
+    const std::span<const Id> ids = linear_.ids();
+    for (Id id : ids) {
+      const double d = space_.distance_within(q, store()[id], r);
+      if (d <= r) out.push_back({id, d});
+    }
+    std::sort(out.begin(), out.end(), closer);
+    stats_.dist_evals += ids.size();
+    stats_.reported += out.size();
+  }
+
   void build_tree(std::span<const Id> ids) {
     tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
     tree_->build(ids);
@@ -137,6 +203,7 @@ class AutoIndex final : public NearestNeighbors {
   S space_;
   AutoOptions options_;
   std::size_t crossover_;
+  bool bounded_scan_;  // the space has an SO(3) atom
   LinearIndex<S> linear_;
   std::unique_ptr<KdTree<S>> tree_;
 };

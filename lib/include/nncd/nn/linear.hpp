@@ -4,6 +4,7 @@
 // right rather than fast.
 
 #include <algorithm>
+#include <span>
 
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/k_best.hpp"
@@ -88,6 +89,8 @@ class LinearIndex final : public NearestNeighbors {
   }
 
   const S& space() const { return space_; }
+  /// The indexed ids, in scan order.
+  std::span<const Id> ids() const { return ids_; }
 
  private:
   static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);
