@@ -12,9 +12,11 @@ namespace nncd {
 
 class KBest {
  public:
+  /// Reserves for at most a few thousand: k may be far more than the index
+  /// holds (OMPL's RRTstar asks 2^(d+1) e (1 + 1/d) log n in R^d).
   explicit KBest(std::size_t k, std::vector<Neighbor>& storage) : k_(k), heap_(storage) {
     heap_.clear();
-    heap_.reserve(k);
+    heap_.reserve(std::min<std::size_t>(k, 4096));
   }
 
   bool full() const { return heap_.size() == k_; }
@@ -24,22 +26,33 @@ class KBest {
   /// still enter with a smaller id, so searches prune only strictly beyond it.
   double bound() const { return full() ? heap_.front().distance : std::numeric_limits<double>::infinity(); }
 
+  /// Until k are held the candidates are only collected, and made a heap
+  /// when the k-th arrives: a k above the index's size (every state
+  /// wanted) then costs one sort in finish(), no heap operations.
   void offer(Id id, double distance) {
     const Neighbor n{id, distance};
-    if (!full()) {
+    if (heap_.size() < k_) {
       heap_.push_back(n);
-      std::push_heap(heap_.begin(), heap_.end(), closer);
-    } else if (closer(n, heap_.front())) {
-      std::pop_heap(heap_.begin(), heap_.end(), closer);
+      if (full()) std::make_heap(heap_.begin(), heap_.end(), Closer{});
+    } else if (k_ > 0 && Closer{}(n, heap_.front())) {
+      std::pop_heap(heap_.begin(), heap_.end(), Closer{});
       heap_.back() = n;
-      std::push_heap(heap_.begin(), heap_.end(), closer);
+      std::push_heap(heap_.begin(), heap_.end(), Closer{});
     }
   }
 
   /// Sorts the held neighbours in place (the storage passed in).
-  void finish() { std::sort_heap(heap_.begin(), heap_.end(), closer); }
+  void finish() {
+    if (full())
+      std::sort_heap(heap_.begin(), heap_.end(), Closer{});
+    else
+      std::sort(heap_.begin(), heap_.end(), Closer{});
+  }
 
  private:
+  struct Closer {  // closer() as a type, so that the heap and sort calls inline it
+    bool operator()(const Neighbor& a, const Neighbor& b) const { return closer(a, b); }
+  };
   std::size_t k_;
   std::vector<Neighbor>& heap_;
 };
