@@ -186,28 +186,27 @@ TEST(Inflation, DisplacementPerDistanceBoundsEveryVertex) {
   }
 }
 
-// A coarse resolution with the robots inflated by inflation_margin() is
-// never less safe than a very fine check of the real robots.
-TEST(Inflation, InflatedCoarseChecksAreSafe) {
-  const Scene scene = test::spatial_scene(1, 25, 61);
-  auto bounded = make_se3();
-  bounded.part<0>().set_bounds({0, 0, 0}, {10, 10, 10});
-  const SE3& se3 = bounded;
-  const double coarse = 0.05 * se3.extent();  // 5%: far coarser than OMPL's 1%
+// Motions a short way from valid states of `scene`: each one the coarse
+// check of the inflated robots passes is valid for the real robots checked
+// at `fine` (no false "valid"), and without the inflation the same coarse
+// check does pass some invalid ones (the test can fail).
+template <class S>
+void expect_inflation_keeps_coarse_checks_safe(const Scene& scene, const S& space, double margin, MotionSpacing coarse,
+                                               MotionSpacing fine, std::uint64_t seed) {
   CheckerOptions inflated;
-  inflated.margin = inflation_margin(displacement_per_distance(scene, 1.0, 1.0), coarse);
+  inflated.margin = margin;
   FclChecker fat(scene, inflated), thin(scene);
-  DiscreteMotionValidator coarse_lp(se3, fat, MotionSpacing::step(coarse));
-  DiscreteMotionValidator fine_lp(se3, thin, MotionSpacing::step(coarse / 100));
-  DiscreteMotionValidator unsafe_lp(se3, thin, MotionSpacing::step(coarse));
-  const std::vector<double> poses = test::random_poses(scene, 3000, 62, 0.0);
+  DiscreteMotionValidator coarse_lp(space, fat, coarse);
+  DiscreteMotionValidator fine_lp(space, thin, fine);
+  DiscreteMotionValidator unsafe_lp(space, thin, coarse);
+  const auto n = static_cast<std::size_t>(space.state_size());
+  const std::vector<double> poses = test::random_poses(scene, 3000, seed, 0.0);
   int valid = 0, missed = 0;
-  for (int i = 0; i + 1 < 3000; i += 2) {
-    const double* a = &poses[i * 7];
-    const double* b = &poses[(i + 1) * 7];
-    // Short motions, so that many are valid.
-    std::vector<double> near(7);
-    se3.interpolate(a, b, 0.08, near.data());
+  std::vector<double> near(n);
+  for (std::size_t i = 0; i + 1 < 3000; i += 2) {
+    const double* a = &poses[i * n];
+    const double* b = &poses[(i + 1) * n];
+    space.interpolate(a, b, 0.08, near.data());  // short motions, so that many are valid
     if (!thin.valid(a)) continue;
     const bool truth = fine_lp.valid_motion(a, near.data());
     missed += unsafe_lp.valid_motion(a, near.data()) && !truth;
@@ -218,8 +217,20 @@ TEST(Inflation, InflatedCoarseChecksAreSafe) {
     }
   }
   EXPECT_GT(valid, 50);
-  // Without the inflation the same coarse spacing does miss collisions.
   EXPECT_GT(missed, 0);
+}
+
+// A coarse STEP with the robots inflated by inflation_margin() is never
+// less safe than a very fine check of the real robots.
+TEST(Inflation, InflatedCoarseChecksAreSafe) {
+  const Scene scene = test::spatial_scene(1, 25, 61);
+  auto bounded = make_se3();
+  bounded.part<0>().set_bounds({0, 0, 0}, {10, 10, 10});
+  const SE3& se3 = bounded;
+  const double coarse = 0.05 * se3.extent();  // 5%: far coarser than OMPL's 1%
+  expect_inflation_keeps_coarse_checks_safe(scene, se3,
+                                            inflation_margin(displacement_per_distance(scene, 1.0, 1.0), coarse),
+                                            MotionSpacing::step(coarse), MotionSpacing::step(coarse / 100), 62);
 }
 
 // The same at a coarse resolution, each atom divided at its own (as OMPL
@@ -227,48 +238,26 @@ TEST(Inflation, InflatedCoarseChecksAreSafe) {
 // passes valid for the real robots checked a hundred times finer, and is far
 // below the metric's worst case in a large workspace.
 TEST(Inflation, ResolutionMarginKeepsCoarseChecksSafe) {
+  constexpr double kCoarse = 0.05;
   for (const Scene& scene : {test::spatial_scene(1, 25, 63), test::planar_scene(1, 25, 64)}) {
-    const bool planar = scene.pose == PoseKind::kPlanar;
-    const auto run = [&](const auto& space, double translation_extent) {
-      const double coarse = 0.05;
-      CheckerOptions inflated;
-      inflated.margin = resolution_inflation_margin(scene, coarse, translation_extent);
-      EXPECT_LT(inflated.margin,
-                inflation_margin(displacement_per_distance(scene, 1.0, planar ? 0.5 : 1.0), coarse * space.extent()));
-      FclChecker fat(scene, inflated), thin(scene);
-      DiscreteMotionValidator coarse_lp(space, fat, MotionSpacing::resolution(coarse));
-      DiscreteMotionValidator fine_lp(space, thin, MotionSpacing::resolution(coarse / 100));
-      DiscreteMotionValidator unsafe_lp(space, thin, MotionSpacing::resolution(coarse));
-      const int n = space.state_size();
-      const std::vector<double> poses = test::random_poses(scene, 3000, 65, 0.0);
-      int valid = 0, missed = 0;
-      std::vector<double> near(static_cast<std::size_t>(n));
-      for (int i = 0; i + 1 < 3000; i += 2) {
-        const double* a = &poses[static_cast<std::size_t>(i * n)];
-        const double* b = &poses[static_cast<std::size_t>((i + 1) * n)];
-        space.interpolate(a, b, 0.08, near.data());
-        if (!thin.valid(a)) continue;
-        const bool truth = fine_lp.valid_motion(a, near.data());
-        missed += unsafe_lp.valid_motion(a, near.data()) && !truth;
-        if (!fat.valid(a)) continue;
-        if (coarse_lp.valid_motion(a, near.data())) {
-          ++valid;
-          ASSERT_TRUE(truth) << (planar ? "SE(2)" : "SE(3)") << " motion " << i;
-        }
-      }
-      EXPECT_GT(valid, 50);
-      EXPECT_GT(missed, 0);
+    const Vec3 lo = scene.bounds.min(), hi = scene.bounds.max();
+    const auto check = [&](const auto& space, double translation_extent, double rotation_weight) {
+      const double margin = resolution_inflation_margin(scene, kCoarse, translation_extent);
+      EXPECT_LT(margin,
+                inflation_margin(displacement_per_distance(scene, 1.0, rotation_weight), kCoarse * space.extent()));
+      expect_inflation_keeps_coarse_checks_safe(scene, space, margin, MotionSpacing::resolution(kCoarse),
+                                                MotionSpacing::resolution(kCoarse / 100), 65);
     };
-    if (planar) {
+    if (scene.pose == PoseKind::kPlanar) {
+      SCOPED_TRACE("SE(2)");
       SE2 se2 = make_se2();
-      const Vec3 lo = scene.bounds.min(), hi = scene.bounds.max();
       se2.part<0>().set_bounds({lo.x(), lo.y()}, {hi.x(), hi.y()});
-      run(se2, (hi - lo).head<2>().norm());
+      check(se2, (hi - lo).head<2>().norm(), 0.5);
     } else {
+      SCOPED_TRACE("SE(3)");
       SE3 se3 = make_se3();
-      const Vec3 lo = scene.bounds.min(), hi = scene.bounds.max();
       se3.part<0>().set_bounds({lo.x(), lo.y(), lo.z()}, {hi.x(), hi.y(), hi.z()});
-      run(se3, (hi - lo).norm());
+      check(se3, (hi - lo).norm(), 1.0);
     }
   }
 }
