@@ -62,10 +62,10 @@ ClearanceFieldMode parse_clearance_field_mode(const std::string& text) {
   throw InputError("unknown clearance field mode '" + text + "': expected lazy, on or off");
 }
 
-std::string clearance_field_mode_name(ClearanceFieldMode mode) {
-  for (const auto& [m, name] : kFieldModeNames)
-    if (m == mode) return name;
-  throw InputError("clearance_field_mode_name: not a mode (" + std::to_string(static_cast<int>(mode)) + ")");
+std::vector<std::string> clearance_field_mode_names() {
+  std::vector<std::string> out;
+  for (const auto& [mode, name] : kFieldModeNames) out.emplace_back(name);
+  return out;
 }
 
 }  // namespace nncd

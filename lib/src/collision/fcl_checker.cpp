@@ -38,21 +38,27 @@ constexpr double kFieldVertices = 1e6;
 
 // The vertices the field may have so that its price stays bounded: building
 // it may cost up to 0.3 s in all, or 40% of what FCL's own model building
-// costs, whichever allows more (lazily built, it is paid for by then). Both costs are estimated from
-// counts (per world triangle: about 5 us for FCL's OBBRSS build, 1.2 us for
-// the field's exact band; 0.08 us per field vertex, measured on x86-64), so
-// the choice, and with it every answer's path, is the same on every machine.
+// costs, whichever allows more (lazily built, it is paid for by then).
+// Both costs are estimated from counts (per world triangle: about 5 us for
+// FCL's OBBRSS build, 1.2 us for the field's exact band; 0.08 us per field
+// vertex, measured on x86-64), so the choice, and with it every answer's
+// path, is the same on every machine.
+constexpr double kFclSecondsPerTriangle = 5e-6;
+constexpr double kBandSecondsPerTriangle = 1.2e-6;
+constexpr double kFieldSecondsPerVertex = 8e-8;
+
 double field_vertex_budget(const TriangleMesh& world) {
   const double triangles = static_cast<double>(world.triangle_count());
-  const double fcl_seconds = 5e-6 * triangles;
+  const double fcl_seconds = kFclSecondsPerTriangle * triangles;
   const double allowed = std::max(0.3 - fcl_seconds, 0.4 * fcl_seconds);
-  return std::clamp((allowed - 1.2e-6 * triangles) / 8e-8, 6.4e4, kFieldVertices);
+  return std::clamp((allowed - kBandSecondsPerTriangle * triangles) / kFieldSecondsPerVertex, 6.4e4, kFieldVertices);
 }
 
-// What building a field of `vertices` over `world` costs, in ns, from the
-// same per-count constants.
+// What building a field of `vertices` over `world` costs, in ns (the
+// gate's unit), from the same constants.
 double field_build_ns(const TriangleMesh& world, double vertices) {
-  return 1.2e3 * static_cast<double>(world.triangle_count()) + 80.0 * vertices;
+  return 1e9 *
+         (kBandSecondsPerTriangle * static_cast<double>(world.triangle_count()) + kFieldSecondsPerVertex * vertices);
 }
 
 template <class BV>
@@ -120,8 +126,7 @@ class FclImpl final : public FclChecker::Impl {
   using DistanceNode = typename OrientedNodes<BV>::Distance;
   static constexpr bool kOriented = std::is_same_v<BV, fcl::OBBRSSd> || std::is_same_v<BV, fcl::OBBd>;
 
-  FclImpl(const Scene& scene, const CheckerOptions& options)
-      : field_cells_(options.field_cells), margin_(options.margin) {
+  FclImpl(const Scene& scene, const CheckerOptions& options) : margin_(options.margin) {
     if (!(margin_ >= 0.0) || !std::isfinite(margin_)) throw InputError("fcl checker: margin must be >= 0");
     if (margin_ > 0.0 && std::is_void_v<DistanceNode>)
       throw InputError("fcl checker: a margin needs distance queries, which FCL has for OBBRSS, RSS and kIOS only");
@@ -155,7 +160,7 @@ class FclImpl final : public FclChecker::Impl {
     gates_.resize(scene.robots.size());
 
     if (options.clearance_field != ClearanceFieldMode::kOff && world_) {
-      plan_field(scene, reach);
+      plan_field(scene, reach, options.field_cells);
       for (const Geometry& robot : scene.robots) parts_.push_back(surface_parts(robot.mesh));
       if (options.clearance_field == ClearanceFieldMode::kOn) build_field();
     }
@@ -213,7 +218,7 @@ class FclImpl final : public FclChecker::Impl {
   // covers every place a robot point can be; its cells are a twelfth of the
   // smallest robot (so a robot near an obstacle still has spheres the field
   // can clear), coarser only past the vertex budget.
-  void plan_field(const Scene& scene, double reach) {
+  void plan_field(const Scene& scene, double reach, int field_cells) {
     FieldPlan plan;
     double smallest = std::numeric_limits<double>::infinity();
     Eigen::AlignedBox3d robot_z;
@@ -229,8 +234,8 @@ class FclImpl final : public FclChecker::Impl {
       region.max().z() = robot_z.max().z() + margin_;
     }
     double spacing = smallest / 12.0;
-    if (field_cells_ > 0) {
-      spacing = region.sizes().maxCoeff() / field_cells_;
+    if (field_cells > 0) {
+      spacing = region.sizes().maxCoeff() / field_cells;
     } else {
       const Vec3 size = region.sizes().array() + 2.0 * spacing;
       spacing = std::max(spacing, std::cbrt(size.prod() / field_vertex_budget(scene.obstacles.mesh)));
@@ -244,13 +249,13 @@ class FclImpl final : public FclChecker::Impl {
     plan.cells = static_cast<int>(std::ceil(region.sizes().maxCoeff() / spacing));
     const Vec3 dims = (region.sizes() / spacing).array().ceil() + 1.0;
     plan.cost = field_build_ns(scene.obstacles.mesh, dims.prod());
-    plan.world = std::make_shared<const TriangleMesh>(scene.obstacles.mesh);
+    plan.world = scene.obstacles.mesh;
     field_plan_ = std::move(plan);
   }
 
   void build_field() {
     const auto start = std::chrono::steady_clock::now();
-    field_ = shared_clearance_field(*field_plan_->world, field_plan_->region, field_plan_->cells, field_plan_->cap);
+    field_ = shared_clearance_field(field_plan_->world, field_plan_->region, field_plan_->cells, field_plan_->cap);
     field_plan_.reset();
     use_field_ = true;
     field_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -498,15 +503,14 @@ class FclImpl final : public FclChecker::Impl {
   bool use_field_ = false;
   // The field not built yet (lazy): what it will be, and its estimated price.
   struct FieldPlan {
-    std::shared_ptr<const TriangleMesh> world;
+    TriangleMesh world;  // a copy: the scene is not kept
     Eigen::AlignedBox3d region;
     int cells = 0;
     double cap = 0.0;
     double cost = 0.0;  // ns, as field_build_ns()
   };
   std::optional<FieldPlan> field_plan_;
-  double traversals_cost_ = 0.0;  // world traversals so far, in FieldGate's weights
-  int field_cells_ = 0;
+  double traversals_cost_ = 0.0;          // world traversals so far, in FieldGate's weights
   std::vector<detail::FieldGate> gates_;  // per robot: whether its clearance test pays
   double margin_;
   std::vector<Eigen::Isometry3d> poses_;

@@ -37,9 +37,11 @@ enum class BvKind { kOBBRSS, kOBB, kRSS, kAABB, kKIOS };
 /// pays at most twice what the better of the other two would have).
 enum class ClearanceFieldMode { kOff, kOn, kLazy };
 
-/// "off", "on", "lazy"; InputError otherwise.
+/// "lazy", "on", "off"; InputError otherwise.
 ClearanceFieldMode parse_clearance_field_mode(const std::string& text);
-std::string clearance_field_mode_name(ClearanceFieldMode mode);
+
+/// Every mode's name, the default (lazy) first: the option's choices.
+std::vector<std::string> clearance_field_mode_names();
 
 /// Options of the checkers, each field an option of the registry's schema
 /// (collision/checker_registry.hpp: margin for every checker, the rest for
