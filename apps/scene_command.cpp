@@ -41,6 +41,11 @@ int run_scene(const SceneArgs& args, std::ostream& out) {
   summary["m"] = problem.triangle_count();
   summary["lower"] = problem.lower;
   summary["upper"] = problem.upper;
+  if (!problem.robot_bounds.empty()) {
+    nlohmann::ordered_json boxes = nlohmann::ordered_json::array();
+    for (const Problem::Box& box : problem.robot_bounds) boxes.push_back({{"lower", box.lower}, {"upper", box.upper}});
+    summary["robot_bounds"] = boxes;
+  }
   summary["start"] = problem.start;
   summary["goal"] = problem.goal;
   if (!args.out_path.empty()) summary["obj"] = args.out_path;

@@ -93,6 +93,7 @@
 
 #include "bench_problems.hpp"
 #include "nncd/nn/factory.hpp"
+#include "nncd/ompl/problem.hpp"
 #include "nncd/planner/registry.hpp"
 #include "nncd/profile/record.hpp"
 #include "nncd/profile/timed_checker.hpp"
@@ -249,7 +250,7 @@ void run_nncd(benchmark::State& state, const Planner& planner, const std::string
 void run_peer(benchmark::State& state, const peers::OmplPeer& peer, const std::string& spec, std::size_t n,
               bool nncd_cd = false) {
   ChiWorkload& w = chi_workload(spec);
-  peers::OmplProblem problem{peers::make_problem_ompl_space(w.problem), w.problem.start, w.problem.goal};
+  peers::OmplProblem problem{nncd::make_ompl_problem_space(w.problem), w.problem.start, w.problem.goal};
   const double extent = problem.space->getMaximumExtent();
   if (std::abs(extent - w.extent) > 1e-9 * w.extent)
     throw std::runtime_error(std::string("the OMPL space's extent ")

@@ -252,6 +252,38 @@ TEST(OmplSceneValidityChecker, BothTheSpaceBoundsAndTheProblemsBoxApply) {
   }
 }
 
+// Robots in their own sections (Problem::robot_bounds): each SE(3) factor of
+// OMPL's space has its robot's box, OMPL's extent and measure are nncd's, and
+// OMPL's sampler keeps every robot in its box.
+TEST(OmplProblemSpace, EachRobotIsBoundedByItsOwnBoxAsInNncdsSpace) {
+  const nncd::Problem p = nncd::make_scenario("cubicles:robots=3,scale=25,sections=1");
+  ASSERT_EQ(p.robot_bounds.size(), 3u);
+  const ob::StateSpacePtr space = nncd::make_ompl_problem_space(p);
+  auto* robots = space->as<ob::CompoundStateSpace>();
+  ASSERT_EQ(robots->getSubspaceCount(), 3u);
+  for (unsigned i = 0; i < 3; ++i) {
+    const ob::RealVectorBounds& b = robots->getSubspace(i)->as<ob::SE3StateSpace>()->getBounds();
+    EXPECT_EQ(b.low, p.robot_box(static_cast<int>(i)).lower) << i;
+    EXPECT_EQ(b.high, p.robot_box(static_cast<int>(i)).upper) << i;
+  }
+  nncd::with_problem_space(p, [&](const auto& s) {
+    EXPECT_NEAR(space->getMaximumExtent(), s.extent(), 1e-9 * s.extent());
+    EXPECT_NEAR(space->getMeasure(), s.measure(), 1e-9 * s.measure());
+  });
+  const ob::StateSamplerPtr sampler = space->allocDefaultStateSampler();
+  ob::State* state = space->allocState();
+  for (int n = 0; n < 500; ++n) {
+    sampler->sampleUniform(state);
+    const std::vector<double> x = values_of(*space, state);
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) {
+        ASSERT_GE(x[7 * i + k], p.robot_box(i).lower[k]) << i << " " << k;
+        ASSERT_LE(x[7 * i + k], p.robot_box(i).upper[k]) << i << " " << k;
+      }
+  }
+  space->freeState(state);
+}
+
 // ---------------------------------------------------------------------------
 // Motions
 

@@ -520,6 +520,39 @@ TEST(Tree, NewStateCheckChangesCallsNotTheTree) {
   EXPECT_EQ(parse_new_state_check(new_state_check_name(NewStateCheck::kSeparate)), NewStateCheck::kSeparate);
 }
 
+// Robots bounded by their own sections (cubicles:sections=1, the paper's
+// multi-robot set-up) keep to them in every vertex of the tree, and the tree
+// grows where, bounded by the whole floor, each step sends every robot
+// towards a random place anywhere on it and almost none succeeds.
+TEST(Tree, EveryRobotStaysInItsOwnSection) {
+  PlannerOptions options = tree_options(800, Connection::kRadius, 3);
+  options.spacing = MotionSpacing::resolution(0.002);  // a margin that lets the start fit on the floor too
+  const Problem own = make_cubicles({.robots = 3, .furniture = false, .sections = true});
+  const Problem floor = make_cubicles({.robots = 3, .furniture = false, .sections = false});
+  const TreeRun in_sections = run_planner(Planner::kRrtStar, own, options);
+  const TreeRun on_floor = run_planner(Planner::kRrtStar, floor, options);
+  std::size_t outside = 0;
+  for (const std::vector<double>& q : in_sections.states)
+    for (int i = 0; i < 3; ++i)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const double x = q[7 * static_cast<std::size_t>(i) + k];
+        outside += x < own.robot_box(i).lower[k] || x > own.robot_box(i).upper[k];
+      }
+  EXPECT_EQ(outside, 0u);
+  EXPECT_GT(in_sections.states.size(), 10 * on_floor.states.size());
+  // The floor's space does send robots out of their sections.
+  with_problem_space(floor, [&](const auto& space) {
+    Rng rng(5);
+    std::vector<double> q(static_cast<std::size_t>(space.state_size()));
+    int left = 0;
+    for (int n = 0; n < 100; ++n) {
+      space.sample(rng, q.data());
+      left += q[0] > own.robot_box(0).upper[0] || q[1] > own.robot_box(0).upper[1];
+    }
+    EXPECT_GT(left, 50);
+  });
+}
+
 TEST(Tree, IterationsDefaultToSamples) {
   const Problem problem = make_scenario("hypercube:d=2,mu=0.25");
   for (Planner planner : {Planner::kRrtStar, Planner::kLbtRrt}) {

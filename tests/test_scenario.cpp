@@ -13,6 +13,9 @@
 
 #include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/core/format.hpp"
+#include "nncd/core/rng.hpp"
+#include "nncd/scenario/problem_space.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "nncd/space/spec.hpp"
 
@@ -92,6 +95,10 @@ bool same_problem(const Problem& a, const Problem& b) {
   if (a.hypercube)
     return a.hypercube->dimension == b.hypercube->dimension && a.hypercube->lower == b.hypercube->lower &&
            a.hypercube->upper == b.hypercube->upper;
+  if (a.robot_bounds.size() != b.robot_bounds.size()) return false;
+  for (std::size_t i = 0; i < a.robot_bounds.size(); ++i)
+    if (a.robot_bounds[i].lower != b.robot_bounds[i].lower || a.robot_bounds[i].upper != b.robot_bounds[i].upper)
+      return false;
   if (!same_geometry(a.scene->obstacles, b.scene->obstacles)) return false;
   if (a.scene->robots.size() != b.scene->robots.size()) return false;
   for (std::size_t r = 0; r < a.scene->robots.size(); ++r)
@@ -261,6 +268,105 @@ TEST(Cubicles, UnfurnishedKeepsTheWallsOnly) {
   EXPECT_THROW(make_scenario("cubicles:furniture=2"), InputError);
 }
 
+// scale=s is the same problem in other units: every pose's answer at scale 1
+// is the answer of the pose with its translation times s, under every checker.
+TEST(Cubicles, ScaleMultipliesEveryLength) {
+  const Problem unit = make_scenario("cubicles:robots=2");
+  for (const double s : {25.0, 0.5}) {
+    const Problem scaled = make_scenario("cubicles:robots=2,scale=" + format_number(s));
+    EXPECT_EQ(scaled.triangle_count(), unit.triangle_count());
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_DOUBLE_EQ(scaled.upper[i], s * unit.upper[i]);
+      EXPECT_DOUBLE_EQ(scaled.lower[i], s * unit.lower[i]);
+    }
+    const auto scale_pose = [s](State q) {
+      for (std::size_t r = 0; r < q.size(); r += 7)
+        for (std::size_t k = 0; k < 3; ++k) q[r + k] *= s;
+      return q;
+    };
+    for (std::size_t j = 0; j < unit.start.size(); ++j) {
+      EXPECT_DOUBLE_EQ(scaled.start[j], scale_pose(unit.start)[j]) << j;
+      EXPECT_DOUBLE_EQ(scaled.goal[j], scale_pose(unit.goal)[j]) << j;
+    }
+    Rng rng(3);
+    for (const std::string& kind : kRigidKinds) {
+      const auto a = unit.make_checker(kind), b = scaled.make_checker(kind);
+      int invalid = 0, valid = 0;
+      for (int i = 0; i < 600; ++i) {
+        State q(unit.start.size());
+        for (std::size_t r = 0; r < q.size(); r += 7) {
+          for (std::size_t k = 0; k < 3; ++k) q[r + k] = rng.uniform(unit.lower[k], unit.upper[k]);
+          double n = 0.0;
+          for (std::size_t k = 3; k < 7; ++k) n += (q[r + k] = rng.normal()) * q[r + k];
+          for (std::size_t k = 3; k < 7; ++k) q[r + k] /= std::sqrt(n);
+        }
+        const bool answer = a->valid(q.data());
+        EXPECT_EQ(b->valid(scale_pose(q).data()), answer) << kind << " at scale " << s << ", pose " << i;
+        (answer ? valid : invalid) += 1;
+      }
+      EXPECT_GT(valid, 0) << kind;
+      EXPECT_GT(invalid, 0) << kind;
+    }
+  }
+}
+
+// sections=1: robot i's translation is bounded by its own section, inside
+// the floor, and its start and goal lie in it; the typed space samples and
+// measures those boxes.
+TEST(Cubicles, SectionsBoundEachRobotByItsOwnSection) {
+  for (const int l : {1, 3, 6}) {
+    const Problem floor = make_cubicles({.robots = l, .scale = 25.0});
+    const Problem own = make_cubicles({.robots = l, .sections = true, .scale = 25.0});
+    EXPECT_TRUE(floor.robot_bounds.empty());
+    ASSERT_EQ(own.robot_bounds.size(), static_cast<std::size_t>(l));
+    EXPECT_EQ(own.lower, floor.lower);
+    EXPECT_EQ(own.upper, floor.upper);
+    for (int i = 0; i < l; ++i) {
+      const Problem::Box box = own.robot_box(i);
+      EXPECT_EQ(floor.robot_box(i).lower, floor.lower);
+      for (std::size_t k = 0; k < 3; ++k) {
+        EXPECT_GE(box.lower[k], own.lower[k]);
+        EXPECT_LE(box.upper[k], own.upper[k]);
+        EXPECT_DOUBLE_EQ(box.upper[k] - box.lower[k], 25.0 * (k == 0 ? 10.0 : k == 1 ? 8.0 : 3.0));
+        for (const State* q : {&own.start, &own.goal}) {
+          EXPECT_GT((*q)[7 * i + k], box.lower[k]);
+          EXPECT_LT((*q)[7 * i + k], box.upper[k]);
+        }
+      }
+      for (int j = 0; j < i; ++j) {  // sections do not overlap
+        const Problem::Box other = own.robot_box(j);
+        bool apart = false;
+        for (std::size_t k = 0; k < 3; ++k)
+          apart = apart || box.lower[k] >= other.upper[k] || other.lower[k] >= box.upper[k];
+        EXPECT_TRUE(apart) << i << " " << j;
+      }
+    }
+    EXPECT_THROW(own.robot_box(l), std::out_of_range);
+    with_problem_space(own, [&](const auto& space) {
+      with_problem_space(floor, [&](const auto& whole) {
+        const double section = 25.0 * std::sqrt(10.0 * 10.0 + 8.0 * 8.0 + 3.0 * 3.0);
+        const double all = 25.0 * std::sqrt(30.0 * 30.0 + 16.0 * 16.0 + 3.0 * 3.0);
+        EXPECT_NEAR(space.extent(), whole.extent() - l * (all - section), 1e-9 * whole.extent());
+        EXPECT_NEAR(space.measure() / whole.measure(), std::pow(1.0 / 6.0, l), 1e-9);
+      });
+      Rng rng(11);
+      State q(static_cast<std::size_t>(space.state_size()));
+      for (int n = 0; n < 500; ++n) {
+        space.sample(rng, q.data());
+        for (int i = 0; i < l; ++i)
+          for (std::size_t k = 0; k < 3; ++k) {
+            ASSERT_GE(q[7 * i + k], own.robot_box(i).lower[k]);
+            ASSERT_LE(q[7 * i + k], own.robot_box(i).upper[k]);
+          }
+      }
+    });
+  }
+  const Problem named = make_scenario("cubicles:sections=1,robots=3,scale=25,furniture=0");
+  EXPECT_EQ(named.name, "cubicles:furniture=0,robots=3,scale=25,sections=1");
+  EXPECT_TRUE(same_problem(named, make_scenario(named.name)));
+  EXPECT_EQ(make_scenario("cubicles:sections=0,scale=1").name, "cubicles:robots=2");
+}
+
 TEST(RandomPolygons, KnownAnswers) {
   const Problem p = make_scenario("random_polygons");  // 50 polygons, 8 robots
   ASSERT_TRUE(p.scene);
@@ -380,6 +486,11 @@ TEST(ScenarioSpec, ErrorsNameTheOffendingPart) {
       {"random_polygons:robots=17", {"robots=17", "1..16"}},
       {"cubicles:robots=7", {"robots=7", "1..6"}},
       {"cubicles:robots=0", {"robots=0", "1..6"}},
+      {"cubicles:sections=2", {"sections=2", "0..1"}},
+      {"cubicles:scale=0", {"scale=0", "[0.001, 1000]"}},
+      {"cubicles:scale=-25", {"scale=-25", "[0.001, 1000]"}},
+      {"cubicles:scale=nan", {"scale=nan", "[0.001, 1000]"}},
+      {"cubicles:scale=1e9", {"scale=1e+09", "[0.001, 1000]"}},
   };
   for (const Case& c : cases) {
     try {

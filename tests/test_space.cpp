@@ -312,6 +312,41 @@ TEST(Power, SumOverCopies) {
   EXPECT_THROW(Power<SO2>(SO2(), 0), std::invalid_argument);
 }
 
+// Copies with their own boxes (robot i in its own section): the metric is
+// the identical copies', sampling, extent, measure and atoms are each copy's.
+TEST(Power, EachCopySamplesAndMeasuresItsOwnBox) {
+  Euclidean<2> west, east;
+  west.set_bounds({0.0, 0.0}, {1.0, 2.0});
+  east.set_bounds({5.0, 0.0}, {8.0, 1.0});
+  const Power<Euclidean<2>> own({west, east}, 1.5);
+  const Power<Euclidean<2>> same(Euclidean<2>(), 2, 1.5);
+  EXPECT_EQ(own.copies(), 2);
+  EXPECT_EQ(own.state_size(), 4);
+  EXPECT_NEAR(own.extent(), 1.5 * (std::sqrt(5.0) + std::sqrt(10.0)), 1e-12);
+  EXPECT_NEAR(own.measure(), 2.0 * 3.0, 1e-12);
+  const std::vector<Atom> atoms = own.atoms();
+  ASSERT_EQ(atoms.size(), 2u);
+  EXPECT_EQ(atoms[0].lower, (std::vector<double>{0.0, 0.0}));
+  EXPECT_EQ(atoms[1].lower, (std::vector<double>{5.0, 0.0}));
+  EXPECT_EQ(atoms[1].upper, (std::vector<double>{8.0, 1.0}));
+  EXPECT_EQ(atoms[1].weight, 1.5);
+  Rng rng(7);
+  double x[4], y[4];
+  bool east_seen_beyond_west = false;
+  for (int i = 0; i < 2000; ++i) {
+    own.sample(rng, x);
+    own.sample(rng, y);
+    ASSERT_TRUE(x[0] >= 0.0 && x[0] <= 1.0 && x[1] >= 0.0 && x[1] <= 2.0) << x[0] << " " << x[1];
+    ASSERT_TRUE(x[2] >= 5.0 && x[2] <= 8.0 && x[3] >= 0.0 && x[3] <= 1.0) << x[2] << " " << x[3];
+    east_seen_beyond_west = east_seen_beyond_west || x[2] > 7.0;
+    EXPECT_EQ(own.distance(x, y), same.distance(x, y));
+    EXPECT_EQ(own.distance_within(x, y, 1.0), same.distance_within(x, y, 1.0));
+  }
+  EXPECT_TRUE(east_seen_beyond_west);
+  EXPECT_THROW(Power<Euclidean<2>>(std::vector<Euclidean<2>>{}), std::invalid_argument);
+  EXPECT_THROW(Power<RealVector>({RealVector(2), RealVector(3)}), std::invalid_argument);
+}
+
 TEST(Dispatch, PicksTheTypedSpace) {
   auto kind = [](const char* text) {
     return with_space(parse_space_spec(text), [](const auto& s) -> std::string {

@@ -127,13 +127,18 @@ def rrt_star_against_d(name, scene):
     return build
 
 
-# Our furnished cubicles (partitions, beams, desks) is more cluttered per
-# robot than OMPL.app's: with l >= 2 robots RRT* almost never extends there.
-# Its open rooms (furniture=0: walls and doorways only) are the regime the
-# paper describes ("robots ... can reach their target with little
-# robot-robot interaction"); the study runs both.
-rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", "cubicles:")
-rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", "cubicles:furniture=0,")
+# The paper's set-up: "robots are placed in different sections of the
+# workspace and can reach their target with little robot-robot interaction",
+# so each robot is bounded by its own section (sections=1), at OMPL.app's
+# cubicles scale (scale=25: a floor 750 units across, a robot of radius ~21,
+# where translations outweigh rotations in the metric as there). Our
+# furnished cubicles (partitions, beams, desks) is more cluttered per robot
+# than OMPL.app's: with l >= 2 robots RRT* rarely extends there. Its open
+# rooms (furniture=0: walls and doorways only) are closer to OMPL.app's; the
+# study runs both.
+CUBICLES = "cubicles:scale=25,sections=1,"
+rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES)
+rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
 
 
 def sprm_star_hypercube(mode):
@@ -176,24 +181,26 @@ def lbt_rrt_polygons(mode):
 def rrt_star_cubicles_res(mode):
     # Fig. 8, Table 5: RRT* on cubicles against the LP resolution RES, the
     # robot inflated so that motions checked at RES stay collision free.
-    # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent. Our cubicles
-    # floor is ~36 across (extent) for a 1 m robot that starts 0.1 m from a
-    # desk: inflated for RES = 2% (a 0.6 m margin) it no longer fits at its
-    # start, so we sweep four doublings up to 1%.
+    # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent. One robot in
+    # its section at OMPL.app's scale: a section ~330 units across for a
+    # robot of radius ~21 that starts 2.5 units from a desk. Inflated for
+    # RES = 2% (a 3.9-unit margin) it no longer fits at its start, so we
+    # sweep four doublings up to 1%.
     n = 10000 if mode == "quick" else 25000
     res = [0.00125, 0.0025, 0.005, 0.01]
-    return [({"res": r, "N": n}, plan("rrt_star", "cubicles:robots=1", n, "--res", r, "--inflate"),
+    return [({"res": r, "N": n}, plan("rrt_star", CUBICLES + "robots=1", n, "--res", r, "--inflate"),
              f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
 
 
 def lazy_sprm_star_cost(mode):
     # Fig. 9b: Lazy-sPRM*'s solution cost against time, R-NN with and without
-    # the Sec. 5.3 heuristic and K-NN, on cubicles (the paper's scene) and on
-    # random_polygons with 2 robots (R2^2 x SO2^2, where the heuristic's
-    # projected radius exceeds r_n at these n; on our cubicles it does not).
+    # the Sec. 5.3 heuristic and K-NN, on cubicles at OMPL.app's scale (the
+    # paper's scene; bounded by the whole floor, as OMPL.app's robot is by its
+    # world) and on random_polygons with 2 robots (R2^2 x SO2^2). On both the
+    # heuristic's projected radius exceeds r_n at these n.
     ns = [250, 500, 1000, 2000, 4000, 8000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
     out = []
-    for scenario in ("cubicles:robots=1", "random_polygons:robots=2,polygons=20"):
+    for scenario in ("cubicles:robots=1,scale=25", "random_polygons:robots=2,polygons=20"):
         for connect in ("rnn", "rnn-heuristic", "knn"):
             for n in ns:
                 out.append(({"scenario": scenario, "connect": connect, "n": n},

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <stdexcept>
+#include <string>
 
 #include "nncd/collision/checker_registry.hpp"
 #include "nncd/core/error.hpp"
@@ -31,6 +33,14 @@ std::size_t Problem::triangle_count() const {
 int Problem::state_size() const {
   if (hypercube) return hypercube->dimension;
   return scene ? scene->state_size() : 0;
+}
+
+Problem::Box Problem::robot_box(int robot) const {
+  if (robot_bounds.empty()) return Box{lower, upper};
+  if (robot < 0 || static_cast<std::size_t>(robot) >= robot_bounds.size())
+    throw std::out_of_range("problem '" + name + "': no robot " + std::to_string(robot) + " (it has " +
+                            std::to_string(robot_bounds.size()) + " robot boxes)");
+  return robot_bounds[static_cast<std::size_t>(robot)];
 }
 
 std::string Problem::space() const {

@@ -88,6 +88,10 @@ struct Entry {
 };
 
 std::string int_range(int lo, int hi) { return std::to_string(lo) + ".." + std::to_string(hi); }
+// Appended, not "[" + ...: GCC 12's -Wrestrict misfires on the sum.
+std::string closed_range(double lo, double hi) {
+  return std::string("[").append(format_number(lo)).append(", ").append(format_number(hi)).append("]");
+}
 
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> table = [] {
@@ -134,16 +138,25 @@ const std::vector<Entry>& entries() {
          }},
         {"cubicles",
          "office floor of walls, partitions and desks (furniture=0: walls and doorways only); L-shaped robots "
-         "(SE3^l), each crossing its own section",
+         "(SE3^l), each crossing its own section (sections=1: bounded by it, the paper's set-up; sections=0: by "
+         "the floor); scale: units per metre (25: OMPL.app's cubicles scale)",
          {{"furniture", Kind::kInt, int_range(0, 1), c.furniture ? "1" : "0"},
-          {"robots", Kind::kInt, int_range(1, CubiclesParams::kMaxRobots), std::to_string(c.robots)}},
+          {"robots", Kind::kInt, int_range(1, CubiclesParams::kMaxRobots), std::to_string(c.robots)},
+          {"scale", Kind::kReal, closed_range(CubiclesParams::kMinScale, CubiclesParams::kMaxScale),
+           format_number(c.scale)},
+          {"sections", Kind::kInt, int_range(0, 1), c.sections ? "1" : "0"}},
          [](const Values& v) {
            CubiclesParams q;
            const int furniture = v.get_int("furniture", q.furniture ? 1 : 0);
            if (furniture != 0 && furniture != 1)
              throw InputError("cubicles: furniture=" + std::to_string(furniture) + " is out of range; accepted: 0..1");
            q.furniture = furniture == 1;
+           const int sections = v.get_int("sections", q.sections ? 1 : 0);
+           if (sections != 0 && sections != 1)
+             throw InputError("cubicles: sections=" + std::to_string(sections) + " is out of range; accepted: 0..1");
+           q.sections = sections == 1;
            q.robots = v.get_int("robots", q.robots);
+           q.scale = v.get_real("scale", q.scale);
            return make_cubicles(q);
          }},
     };

@@ -147,7 +147,7 @@ inline const std::vector<OmplPeer>& ompl_peers() {
 
 /// What an OMPL run is set up on, built once per scenario.
 struct OmplProblem {
-  ompl::base::StateSpacePtr space;  // bounded, set up (make_problem_ompl_space)
+  ompl::base::StateSpacePtr space;  // bounded, set up (make_ompl_problem_space)
   std::vector<double> start, goal;  // nncd layout
 };
 

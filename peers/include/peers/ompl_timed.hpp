@@ -11,7 +11,8 @@
 //                            TimedChecker, so CD is timed the TimedChecker way
 //                            (call by call, or batch for the hypercube's
 //                            few-ns check). The copy is not CD time.
-//   make_problem_ompl_space  the OMPL space of an nncd Problem, bounded.
+//
+// The OMPL space of a Problem is the library's make_ompl_problem_space().
 
 #include <stdexcept>
 #include <vector>
@@ -19,8 +20,8 @@
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
 
+#include "nncd/ompl/problem.hpp"
 #include "nncd/ompl/profile.hpp"
-#include "nncd/ompl/space.hpp"
 #include "nncd/profile/timed_checker.hpp"
 #include "nncd/scenario/problem.hpp"
 #include "nncd/space/spec.hpp"
@@ -46,35 +47,5 @@ class TimedValidityChecker final : public ompl::base::StateValidityChecker, publ
   TimedChecker& cd_;
   mutable std::vector<double> state_;
 };
-
-/// The OMPL space of a problem: its spec's space (OMPL's classes and default
-/// weights, nncd/ompl/space.hpp) with every translation bounded by the
-/// problem's box, as nncd's with_problem_space() bounds its typed space.
-inline ompl::base::StateSpacePtr make_problem_ompl_space(const Problem& problem) {
-  namespace ob = ompl::base;
-  ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space()));
-  const auto bounds = [&](std::size_t n) {
-    if (problem.lower.size() != n || problem.upper.size() != n)
-      throw std::invalid_argument("make_problem_ompl_space: the bounds do not match the space");
-    ob::RealVectorBounds b(static_cast<unsigned>(n));
-    b.low = problem.lower;
-    b.high = problem.upper;
-    return b;
-  };
-  const auto bound = [&](ob::StateSpace& s, const auto& self) -> void {
-    if (auto* r = dynamic_cast<ob::RealVectorStateSpace*>(&s)) {
-      r->setBounds(bounds(r->getDimension()));
-    } else if (auto* se3 = dynamic_cast<ob::SE3StateSpace*>(&s)) {
-      se3->setBounds(bounds(3));
-    } else if (auto* se2 = dynamic_cast<ob::SE2StateSpace*>(&s)) {
-      se2->setBounds(bounds(2));
-    } else if (auto* compound = dynamic_cast<ob::CompoundStateSpace*>(&s)) {
-      for (unsigned i = 0; i < compound->getSubspaceCount(); ++i) self(*compound->getSubspace(i), self);
-    }
-  };
-  bound(*space, bound);
-  space->setup();
-  return space;
-}
 
 }  // namespace nncd::peers

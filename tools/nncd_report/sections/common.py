@@ -40,6 +40,20 @@ def failure_note(study, experiment):
             f"the most common error: `{common}`.")
 
 
+def scenario_note(study, experiment):
+    """Which scene(s) the experiment's runs used, as `nncd plan` recorded them (job order)."""
+    seen = []
+    for p in study.of(experiment):
+        for r in p.runs:
+            if r.get("scenario") and r["scenario"] not in seen:
+                seen.append(r["scenario"])
+    if not seen:
+        return None
+    if len(seen) == 1:
+        return f"Scene: `{seen[0]}`."
+    return f"Scenes ({len(seen)}): `{seen[0]}` to `{seen[-1]}`."
+
+
 def counts_row(p, names):
     return [fmt_count(p.mean(count(c))) for c in names]
 

@@ -11,7 +11,7 @@ from ..paper import PAPER
 from ..plots import axes, no_data
 from ..runs import cost, mean_vertices, total
 from ..stats import reach_time, verdict
-from .common import failure_note, finish
+from .common import failure_note, finish, scenario_note
 
 FIG9B = PAPER["fig9b"]
 
@@ -44,7 +44,7 @@ def identical_fraction(study, exp, scenario):
 def section_lazy(study, figures):
     exp = "lazy_sprm_star_cost"
     scenarios = study.values(exp, "scenario")
-    body = [failure_note(study, exp)]
+    body = [scenario_note(study, exp), failure_note(study, exp)]
     fig, axs = axes(max(len(scenarios), 1))
     reach_rows, summaries, tables = [], [], []
     for ax, scenario in zip(axs, scenarios or [None]):
@@ -98,27 +98,34 @@ def section_lazy(study, figures):
     body.append("### Table (Fig. 9b): cost and time per n\n\n" +
                 table(["scenario", "scheme", "samples", "vertices", "time [p20, p80] (s)", "cost [p20, p80]",
                        "solved/runs"], tables))
-    words, agree = [], []
+    words, agree, declines, projects = [], [], [], []
     mixed = "**Agrees on some scenes, differs on others.**"
     for scenario, ratio, same, times, epv in summaries:
         share = fmt(100 * same, 3) if same is not None else DASH
+        declined = same is not None and same >= 0.99
+        (declines if declined else projects).append(f"`{scenario}`")
         heur = (f"the heuristic declines here (R-NN with and without it use the same radius in {share}% of the "
-                "paired runs, so their costs coincide)" if same is not None and same >= 0.99
+                "paired runs, so their costs coincide)" if declined
                 else f"the heuristic projects here (the same radius in {share}% of the paired runs)")
         words.append(f"`{scenario}`: K-NN / heuristic time ratio {fmt(ratio, 3)}"
                      f"{' (a scheme did not reach the level)' if ratio is None else ''}; {heur}; edges per vertex: "
                      + ", ".join(f"{label} {fmt(epv[c], 3)}" for c, label, *_ in SCHEMES))
         if ratio is not None:
             agree.append(ratio >= 2)
+    why = []
+    if declines:
+        why.append(f"where the Sec. 5.3 heuristic declines ({', '.join(declines)}: its projected radius is below "
+                   "r_n at these n, hence the identical radii) it is plain R-NN and cannot beat K-NN by the paper's "
+                   "margin")
+    if projects:
+        why.append(f"where it projects ({', '.join(projects)}) it changes the radius, and the edges per vertex "
+                   f"above show whether that bought the denser roadmap that the paper's {FIG9B['speedup']} speed-up "
+                   "rests on")
     body.append(
         f"**Paper vs nncd (Fig. 9b).** The paper: {FIG9B['claim']} "
         f"Ours: {'; '.join(words) or DASH}. "
         f"{verdict(all(agree) if agree else None) if len(set(agree)) <= 1 else mixed} "
-        "Why: where the Sec. 5.3 heuristic declines (on our cubicles its projected radius is below r_n at these "
-        "n, hence the identical radii) it is plain R-NN and cannot beat K-NN by the paper's margin; where it projects "
-        "(random_polygons with 2 robots, R^2 x R^2 after projection) it changes the radius, and the edges per "
-        f"vertex above show whether that bought the denser roadmap that the paper's {FIG9B['speedup']} speed-up "
-        "rests on. "
+        + (f"Why: {'; '.join(why)}. " if why else "") +
         "Each point's time is the whole run at that n (Lazy-sPRM* is not anytime here), so a scheme's curve is "
         "sampled only at the study's n.")
     return finish(study, exp, "fig9b", "Fig. 9b: Lazy-sPRM* cost against time", body)

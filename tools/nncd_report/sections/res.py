@@ -8,7 +8,7 @@ from ..paper import PAPER
 from ..plots import chi_plot
 from ..runs import chi, count
 from ..stats import agree_sign, by_point, trend, verdict
-from .common import counts_row, failure_note, finish, new_state_check
+from .common import counts_row, failure_note, finish, new_state_check, scenario_note
 
 TABLE5, FIG8 = PAPER["table5"], PAPER["fig8"]
 
@@ -16,7 +16,7 @@ TABLE5, FIG8 = PAPER["table5"], PAPER["fig8"]
 def section_res(study, figures):
     exp = "rrt_star_cubicles_res"
     pts = sorted(study.of(exp), key=lambda p: p.point["res"])
-    body = [failure_note(study, exp)]
+    body = [scenario_note(study, exp), failure_note(study, exp)]
     note = f" ({len(study.failures(exp))} failed jobs)" if study.failures(exp) else ""
     body.append("### Fig. 8: chi of RRT* against RES\n\n" +
                 chi_plot(figures, "fig8_rrt_star_chi_res", "Fig. 8: RRT* on cubicles, chi against RES (inflated robot)",

@@ -9,13 +9,14 @@ from ..paper import PAPER
 from ..plots import breakdown_plot, chi_plot
 from ..runs import cd_share, chi, mean_vertices, nn_share, t_nn, total
 from ..stats import by_point, trend, verdict
-from .common import counts_row, failure_note, finish, lpa_order_note
+from .common import counts_row, failure_note, finish, lpa_order_note, scenario_note
 
 SOFTWARE = PAPER["paper"]["software"]
 TABLE3, FIG4, FIG5 = PAPER["table3"], PAPER["fig4"], PAPER["fig5"]
 
 # The two scenes of Figs. 4-5: our cubicles (furnished: partitions, beams,
-# desks) and its open rooms (walls and doorways only), closer to OMPL.app's.
+# desks) and its open rooms (walls and doorways only), closer to OMPL.app's;
+# which exact scenario each ran is read from the runs (scenario_note).
 RRT_D_SCENES = [
     ("rrt_star_cubicles_d", "fig4", "", "cubicles"),
     ("rrt_star_cubicles_open_d", "fig4open", "_open", "cubicles:furniture=0 (walls and doorways only)"),
@@ -24,7 +25,7 @@ RRT_D_SCENES = [
 
 def section_rrt_d(study, figures, exp, anchor, suffix, scene):
     ns = study.values(exp, "N")
-    body = [failure_note(study, exp)]
+    body = [scenario_note(study, exp), failure_note(study, exp)]
     series = [(f"N = {n:,}", [(p.point["d"], p) for p in sorted(study.of(exp, N=n),
                                                                   key=lambda p: p.point["d"])]) for n in ns]
     body.append(f"### Fig. 4: chi of RRT* on {scene} against d\n\n" +
@@ -62,7 +63,7 @@ def section_rrt_d(study, figures, exp, anchor, suffix, scene):
         stuck = mean_vertices(ok[-1]) < 0.01 * big
         why_tree = (f"Why: the tree's size after {fmt(big)} iterations (mean vertices: {sizes}). "
                     + ("At the largest d RRT* almost never extends (a step moves every robot at once, each "
-                       "towards a random place anywhere on the floor, and every robot's motion must be free; the "
+                       "towards a random place within its bounds, and every robot's motion must be free; the "
                        "chance of that falls geometrically with l), so each NN query searches a "
                        "tiny tree and stays cheap while every iteration still pays a CD call, which keeps chi low "
                        "there. " if stuck else

@@ -21,26 +21,35 @@ namespace nncd {
 
 /// The problem's C-space as OMPL.app builds it: SE3StateSpace / SE2StateSpace
 /// for one robot, a CompoundStateSpace of k of them (weight 1 each) for k,
-/// RealVectorStateSpace(d) for the hypercube; OMPL's default weights, every
-/// translation bounded by the problem's box (Problem::lower, upper).
+/// RealVectorStateSpace(d) for the hypercube; OMPL's default weights, robot
+/// i's translation bounded by Problem::robot_box(i) (the problem's box unless
+/// it gives each robot its own), as with_problem_space() bounds nncd's typed
+/// space. Set up.
 inline ompl::base::StateSpacePtr make_ompl_problem_space(const Problem& problem) {
   namespace ob = ompl::base;
   ob::StateSpacePtr space = make_ompl_space(parse_space_spec(problem.space()));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(problem.lower.size()));
-  bounds.low = problem.lower;
-  bounds.high = problem.upper;
+  // Depth first, the translations come robot by robot.
+  int robot = 0;
   const auto bound = [&](const auto& self, ob::StateSpace& s) -> void {
     if (auto* r = dynamic_cast<ob::RealVectorStateSpace*>(&s)) {
-      if (r->getDimension() != bounds.low.size())
-        throw InputError("problem '" + problem.name + "': its box has " + std::to_string(bounds.low.size()) +
+      const Problem::Box box = problem.robot_box(robot++);
+      if (r->getDimension() != box.lower.size() || box.upper.size() != box.lower.size())
+        throw InputError("problem '" + problem.name + "': its box has " + std::to_string(box.lower.size()) +
                          " axes, its space " + problem.space() + " a translation of " +
                          std::to_string(r->getDimension()));
+      ob::RealVectorBounds bounds(r->getDimension());
+      bounds.low = box.lower;
+      bounds.high = box.upper;
       r->setBounds(bounds);
     } else if (auto* c = dynamic_cast<ob::CompoundStateSpace*>(&s)) {
       for (unsigned i = 0; i < c->getSubspaceCount(); ++i) self(self, *c->getSubspace(i));
     }
   };
   bound(bound, *space);
+  if (!problem.robot_bounds.empty() && static_cast<std::size_t>(robot) != problem.robot_bounds.size())
+    throw InputError("problem '" + problem.name + "': " + std::to_string(problem.robot_bounds.size()) +
+                     " robot boxes for a space of " + std::to_string(robot) + " translations");
+  space->setup();
   return space;
 }
 

@@ -23,6 +23,16 @@ struct Problem {
   /// Box of the translational coordinates of every robot (for R^d: the
   /// whole box), what the typed space is bounded by.
   std::vector<double> lower, upper;
+  /// Robot i's own box, inside lower/upper (its section of the world: the
+  /// paper's multi-robot set-up), one per robot; empty: every robot is
+  /// bounded by lower/upper. Robot i's factor of the C-space samples and
+  /// measures its own box.
+  struct Box {
+    std::vector<double> lower, upper;
+  };
+  std::vector<Box> robot_bounds;
+  /// Robot i's box: robot_bounds[i], or lower/upper when that is empty.
+  Box robot_box(int robot) const;
   std::vector<double> start, goal;
 
   /// Exactly one of these is set.

@@ -23,7 +23,8 @@
 //                    one: polygons = j is a prefix of polygons = j + 1.
 //   cubicles         an office floor of six sections (walls, doorways,
 //                    cubicle partitions, desks) with l L-shaped robots
-//                    (SE(3)^l, d = 6l), each crossing its own section.
+//                    (SE(3)^l, d = 6l), each crossing its own section
+//                    (sections=1: bounded by it), at any scale.
 //
 // Geometry is in metres-like units; each robot's reference point is its
 // frame origin and Scene::bounds is where reference points may go.
@@ -63,8 +64,11 @@ struct RandomPolygonsParams {
 
 struct CubiclesParams {
   static constexpr int kMaxRobots = 6;
+  static constexpr double kMinScale = 1e-3, kMaxScale = 1e3;
   int robots = 2;         // 1..kMaxRobots, one per section
   bool furniture = true;  // false: the walls and doorways only (no partitions, beams, desks)
+  bool sections = false;  // true: robot i bounded by its own section (the paper's set-up), else the floor
+  double scale = 1.0;     // units per metre, [kMinScale, kMaxScale]; 25: OMPL.app's cubicles scale
 };
 
 /// Each builder validates its parameters (InputError naming the key, its

@@ -1,7 +1,10 @@
 #pragma once
 // m copies of one C-space, each with the same weight: the C-space of m
-// identical robots, rho = sum_i w rho_S(a_i, b_i). (SE(2))^m, (SE(3))^m,
-// (R^2)^m, (R^3)^m and the torus T(m) = SO(2)^m are all Powers.
+// robots of one kind, rho = sum_i w rho_S(a_i, b_i). (SE(2))^m, (SE(3))^m,
+// (R^2)^m, (R^3)^m and the torus T(m) = SO(2)^m are all Powers. The copies
+// share a type and a state size; each may have its own bounds (robot i in
+// its own section of the world, the paper's multi-robot set-up), which its
+// sampling, extent, measure and atoms follow.
 
 #include <limits>
 #include <stdexcept>
@@ -15,23 +18,33 @@ template <Space S>
 class Power {
  public:
   static constexpr int kStaticSize = kDynamic;
+  using Copy = S;
 
-  Power(S copy, int copies, double weight = 1.0) : copy_(std::move(copy)), copies_(copies), weight_(weight) {
-    if (copies < 1) throw std::invalid_argument("Power: need at least one copy");
+  /// `copies` identical copies of `copy`.
+  Power(S copy, int copies, double weight = 1.0)
+      : Power(copies < 1 ? std::vector<S>{} : std::vector<S>(static_cast<std::size_t>(copies), copy), weight) {}
+
+  /// One copy per element, in order (each with its own bounds).
+  explicit Power(std::vector<S> copies, double weight = 1.0) : parts_(std::move(copies)), weight_(weight) {
+    if (parts_.empty()) throw std::invalid_argument("Power: need at least one copy");
     if (!(weight > 0.0)) throw std::invalid_argument("Power: weight must be positive");
-    stride_ = copy_.state_size();
+    copies_ = static_cast<int>(parts_.size());
+    stride_ = parts_[0].state_size();
+    for (const S& part : parts_)
+      if (part.state_size() != stride_) throw std::invalid_argument("Power: copies of different state sizes");
   }
 
-  const S& copy() const { return copy_; }
+  /// Copy i (0 by default; every copy has the same metric).
+  const S& copy(int i = 0) const { return parts_.at(static_cast<std::size_t>(i)); }
   int copies() const { return copies_; }
   double weight() const { return weight_; }
 
-  int dimension() const { return copies_ * copy_.dimension(); }
+  int dimension() const { return copies_ * parts_[0].dimension(); }
   int state_size() const { return copies_ * stride_; }
 
   double distance(const double* a, const double* b) const {
     double sum = 0.0;
-    for (int i = 0; i < copies_; ++i) sum += copy_.distance(a + i * stride_, b + i * stride_);
+    for (int i = 0; i < copies_; ++i) sum += parts_[i].distance(a + i * stride_, b + i * stride_);
     return weight_ * sum;
   }
 
@@ -40,7 +53,7 @@ class Power {
     double sum = 0.0;
     for (int i = 0; i < copies_; ++i) {
       const double share = share_of(limit, sum, 1.0);
-      const double part = copy_.distance_within(a + i * stride_, b + i * stride_, share);
+      const double part = parts_[i].distance_within(a + i * stride_, b + i * stride_, share);
       if (part > share || sum + part > limit) return std::numeric_limits<double>::infinity();
       sum += part;
     }
@@ -48,18 +61,18 @@ class Power {
   }
 
   void interpolate(const double* a, const double* b, double t, double* out) const {
-    for (int i = 0; i < copies_; ++i) copy_.interpolate(a + i * stride_, b + i * stride_, t, out + i * stride_);
+    for (int i = 0; i < copies_; ++i) parts_[i].interpolate(a + i * stride_, b + i * stride_, t, out + i * stride_);
   }
 
   void sample(Rng& rng, double* out) const {
-    for (int i = 0; i < copies_; ++i) copy_.sample(rng, out + i * stride_);
+    for (int i = 0; i < copies_; ++i) parts_[i].sample(rng, out + i * stride_);
   }
 
   double box_lower_bound(const double* q, const double* lo, const double* hi) const {
     double sum = 0.0;
     for (int i = 0; i < copies_; ++i) {
       const int o = i * stride_;
-      sum += copy_.box_lower_bound(q + o, lo + o, hi + o);
+      sum += parts_[i].box_lower_bound(q + o, lo + o, hi + o);
     }
     return weight_ * sum;
   }
@@ -68,32 +81,35 @@ class Power {
     double sum = 0.0;
     for (int i = 0; i < copies_; ++i) {
       const int o = i * stride_;
-      sum += copy_.box_box_lower_bound(lo1 + o, hi1 + o, lo2 + o, hi2 + o);
+      sum += parts_[i].box_box_lower_bound(lo1 + o, hi1 + o, lo2 + o, hi2 + o);
     }
     return weight_ * sum;
   }
 
   void canonicalize(double* x) const {
-    for (int i = 0; i < copies_; ++i) copy_.canonicalize(x + i * stride_);
+    for (int i = 0; i < copies_; ++i) parts_[i].canonicalize(x + i * stride_);
   }
 
-  double extent() const { return weight_ * copies_ * copy_.extent(); }
+  double extent() const {
+    double sum = 0.0;
+    for (const S& part : parts_) sum += part.extent();
+    return weight_ * sum;
+  }
 
   double measure() const {
     double volume = 1.0;
-    for (int i = 0; i < copies_; ++i) volume *= copy_.measure();
+    for (const S& part : parts_) volume *= part.measure();
     return volume;
   }
 
   std::vector<Atom> atoms() const {
     std::vector<Atom> out;
-    const std::vector<Atom> one = copy_.atoms();
-    for (int i = 0; i < copies_; ++i) append_atoms(out, one, weight_);
+    for (const S& part : parts_) append_atoms(out, part.atoms(), weight_);
     return out;
   }
 
  private:
-  S copy_;
+  std::vector<S> parts_;
   int copies_;
   double weight_;
   int stride_;
