@@ -9,6 +9,7 @@
 //   nncd scene (--problem FILE.cfg | --scenario SPEC) [--out FILE.obj] | --list
 //   nncd plan --planner NAME (--problem F | --scenario S) [--n N] [--connect NAME] [--eta E]
 //           [--res R | --step S] [--nn B] [--nn-option K=V]... [--checker NAME] [--seed K] [--inflate]
+//           [--stack nncd|ompl]
 //   nncd merge --out FILE [--ompl-log DIR] [--allow-partial] SHARD...
 //   nncd list [--json]      every registered component (the names above)
 //

@@ -22,6 +22,7 @@
 #include "nncd/scenario/problem_space.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/radius.hpp"
+#include "plan_ompl_stack.hpp"
 #include "problem_args.hpp"
 
 namespace nncd::cli {
@@ -80,17 +81,67 @@ struct LpWithProgress {
 struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = connections().default_entry().info.name, nn = default_nn_backend(), checker,
-                       new_state_check, neighborhoods;
+                       new_state_check, neighborhoods, stack = "nncd";
   std::vector<std::string> nn_options, checker_options;
   long long n = 1000;
   std::optional<long long> iterations;
-  bool n_given = false, inflate = false;
+  bool n_given = false, inflate = false, connect_given = false, nn_given = false, eta_given = false;
   std::optional<double> res, step;  // given or not: any given value is checked
   double eta = 1.0, time_limit = 0.0, range = 0.0;
   std::uint64_t seed = 1;
 };
 
+// The OMPL stack's run (plan_ompl_stack.hpp): what it cannot take is an
+// error naming the option, before the problem is loaded.
+int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
+  const auto refuse = [](const std::string& what) { throw InputError("--stack ompl: " + what); };
+  if (args.step) refuse("OMPL's motion validator divides motions at a resolution: give --res, not --step");
+  if (args.eta_given) refuse("--eta is nncd's Eq. 1 factor; OMPL's planners use their own constants");
+  if (!args.new_state_check.empty()) refuse("OMPL's motion validator checks the new state in the motion (in-motion)");
+  if (!args.neighborhoods.empty()) refuse("OMPL's roadmap planners query one neighbourhood per vertex");
+  if (!args.nn_options.empty()) refuse("--nn-option is not passed to OMPL's adapter; name the backend with --nn");
+  if (args.connect_given && args.connect != "knn" && args.connect != "rnn")
+    refuse("--connect " + args.connect + " is nncd's; OMPL's planners take knn or rnn");
+  const long long n = args.iterations ? *args.iterations : args.n;
+  if (n < 1) throw InputError("--n: expected a positive number, got " + std::to_string(n));
+  OmplStackRequest request;
+  request.planner = args.planner;
+  request.n = static_cast<std::size_t>(n);
+  request.k_nearest = !args.connect_given || args.connect == "knn";  // OMPL's default: K-NN
+  if (args.nn_given) {
+    (void)nn_backends().at(args.nn);  // a known name, or the registry's error
+    request.nncd_backend = args.nn;
+  }
+  request.resolution = args.res.value_or(0.01);
+  if (!(request.resolution > 0.0) || !std::isfinite(request.resolution))
+    throw InputError("--res: expected a positive spacing, got " + format_number(request.resolution));
+  request.range = args.range;
+  request.time_limit_s = args.time_limit;
+  request.seed = args.seed;
+  check_ompl_stack_request(request);
+  const Problem problem = args.problem.load();
+  request.checker_name = chosen_checker(problem, args.checker);
+  ComponentOptions given_checker_options = ComponentOptions::parse(args.checker_options, "--checker-option");
+  if (args.inflate) {
+    if (given_checker_options.has("margin"))
+      throw InputError("give --inflate or --checker-option margin=..., not both");
+    given_checker_options.set("margin",
+                              problem_inflation_margin(problem, MotionSpacing::resolution(request.resolution)));
+  }
+  const CheckerOptions checker_options =
+      resolve_checker_options(request.checker_name, given_checker_options, "--checker-option");
+  request.margin = checker_options.margin;
+  std::shared_ptr<Checker> checker = problem.make_checker(request.checker_name, checker_options);
+  out << plan_on_ompl_stack(problem, std::move(checker), request).dump() << '\n';
+  return 0;
+}
+
 int run_plan(const PlanArgs& args, std::ostream& out) {
+  if (args.stack == "ompl") return run_plan_on_ompl(args, out);
+  if (args.stack != "nncd")
+    throw InputError("--stack: '" + args.stack +
+                     "' is not a stack; expected nncd (nncd's planners) or ompl "
+                     "(OMPL's planners, the paper's stack)");
   const PlannerEntry* planner = planners().find(args.planner);
   if (planner == nullptr)
     throw InputError("--planner: '" + args.planner +
@@ -226,9 +277,12 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option_function<long long>(
       "--iterations", [args](long long v) { args->iterations = v; },
       "iterations of a tree planner (the same as --n for it)");
-  cmd->add_option("--connect", args->connect,
-                  "connection scheme (default " + args->connect + "):\n" + connections().help());
-  cmd->add_option("--eta", args->eta, "the tuning factor of Eq. 1 (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_option_function<std::string>(
+      "--connect", [args](const std::string& v) { args->connect = v, args->connect_given = true; },
+      "connection scheme (default " + args->connect + "; on the OMPL stack knn, OMPL's):\n" + connections().help());
+  cmd->add_option_function<double>(
+         "--eta", [args](double v) { args->eta = v, args->eta_given = true; }, "the tuning factor of Eq. 1 (default 1)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option_function<double>(
       "--res", [args](double v) { args->res = v; }, "LP resolution, a fraction of the space's extent (default 0.01)");
   cmd->add_option_function<double>(
@@ -243,7 +297,9 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
                   "batch planners' R-NN neighbourhoods: all-pairs (one AP call, the index's self-join), per-vertex "
                   "(one R-NN query per vertex, as OMPL's planners) or auto (default: all-pairs, or per-vertex for "
                   "a planner that asks them on demand, FMT*)");
-  cmd->add_option("--nn", args->nn, "NN backend (default " + default_nn_backend() + "):\n" + nn_backends().help());
+  cmd->add_option_function<std::string>(
+      "--nn", [args](const std::string& v) { args->nn = v, args->nn_given = true; },
+      "NN backend (default " + default_nn_backend() + "; on the OMPL stack OMPL's GNAT):\n" + nn_backends().help());
   cmd->add_option("--nn-option", args->nn_options, "an NN backend option as key=value (repeatable; see --nn)");
   cmd->add_option("--checker", args->checker,
                   "collision checker (default: " + default_checker(false) + ", or " + default_checker(true) +
@@ -253,6 +309,10 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
   cmd->add_flag("--inflate", args->inflate,
                 "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");
+  cmd->add_option("--stack", args->stack,
+                  "nncd (default: nncd's planners) or ompl (OMPL 1.5's planner of the same algorithm, its motion "
+                  "validator and NN structure, the checker underneath: the paper's stack; --n as "
+                  "nncd/ompl/planners.hpp says)");
   cmd->add_option("--time-limit", args->time_limit, "seconds for sampling and connecting (default: none)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([args, &out, &exit_code] { exit_code = run_plan(*args, out); });

@@ -16,6 +16,7 @@
 #include "cli.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/nn/factory.hpp"
+#include "nncd/scenario/problem_inflation.hpp"
 #include "nncd/scenario/scenario.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/ball_volume.hpp"
@@ -779,6 +780,104 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   PlannerOptions options;
   options.spacing = MotionSpacing::resolution(0.002);
   testing_planners::expect_valid_path(make_scenario("cubicles:robots=1"), options, result);
+}
+
+// --stack ompl: OMPL's planner of each algorithm, profiled into the same
+// record; its path passes the independent check; n is what
+// nncd/ompl/planners.hpp says (iterations: one nearest per iteration;
+// milestones: n + 2 states in the structure); the same seed, the same run.
+TEST(CliPlanOmplStack, EveryOmplPlannerRunsProfiledAndItsPathIsValid) {
+  const std::map<std::string, std::string> ompl_name = {{"sprm_star", "PRMstar"},
+                                                        {"lazy_sprm_star", "LazyPRMstar"},
+                                                        {"rrt_star", "RRTstar"},
+                                                        {"lbt_rrt", "LBTRRT"},
+                                                        {"fmt_star", "FMT"}};
+  const Problem problem = make_scenario("hypercube:d=2,mu=0.25");
+  for (const auto& [planner, ompl] : ompl_name) {
+    SCOPED_TRACE(planner);
+    const bool tree = planner == "rrt_star" || planner == "lbt_rrt";
+    const CliResult r = run({"plan", "--stack", "ompl", "--planner", planner, "--scenario", problem.name, "--n",
+                             tree ? "1500" : "400", "--seed", "3"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto json = nlohmann::json::parse(r.out);
+    EXPECT_EQ(json["stack"], "ompl");
+    EXPECT_EQ(json["planner"], planner);
+    EXPECT_EQ(json["ompl_planner"], ompl);
+    EXPECT_EQ(json["connect"], "knn");
+    EXPECT_EQ(json["nn_backend"], "ompl_gnat");
+    EXPECT_EQ(json["nn_structure"], "ompl::NearestNeighborsGNATNoThreadSafety");
+    EXPECT_EQ(json["checker"], "hypercube");
+    EXPECT_EQ(json.contains("iterations"), tree);
+    if (tree) {
+      EXPECT_EQ(json["counts"]["nn"].get<long>(), 1500);
+    } else if (planner == "fmt_star") {
+      EXPECT_EQ(json["vertices"].get<long>(), 402);
+    } else {
+      EXPECT_GE(json["counts"]["nn_upkeep"].get<long>(), 402);
+    }
+    EXPECT_GT(json["counts"]["cd_in_lp"].get<long>(), 0);
+    EXPECT_GT(json["time_s"]["nn_total"].get<double>(), 0.0);
+    EXPECT_GT(json["time_s"]["cd"].get<double>(), 0.0);
+    ASSERT_TRUE(json["solved"].get<bool>());
+    PlannerResult result;
+    result.solved = true;
+    result.cost = json["cost"].get<double>();
+    result.path = json["path"].get<std::vector<std::vector<double>>>();
+    PlannerOptions options;
+    options.spacing = MotionSpacing::resolution(0.01);
+    testing_planners::expect_valid_path(problem, options, result);
+  }
+}
+
+TEST(CliPlanOmplStack, SameSeedSameRunAndTheChosenNnAndConnection) {
+  const auto plan = [](std::vector<std::string> extra) {
+    std::vector<std::string> args = {
+        "plan", "--stack", "ompl", "--planner", "rrt_star", "--scenario", "cubicles:robots=1,scale=25", "--n", "400"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto a = plan({"--seed", "2"}), b = plan({"--seed", "2"}), c = plan({"--seed", "9"});
+  EXPECT_EQ(a["counts"], b["counts"]);
+  EXPECT_EQ(a["vertices"], b["vertices"]);
+  EXPECT_NE(a["counts"], c["counts"]);
+  EXPECT_EQ(a["checker"], "fcl");
+  const auto kd = plan({"--nn", "kd_tree", "--connect", "rnn", "--inflate", "--res", "0.005"});
+  EXPECT_EQ(kd["nn_backend"], "kd_tree");
+  EXPECT_EQ(kd["nn_structure"], "kd_tree");
+  EXPECT_EQ(kd["connect"], "rnn");
+  EXPECT_EQ(kd["counts"]["knn"], 0);
+  EXPECT_GT(kd["counts"]["rnn"].get<long>(), 0);
+  EXPECT_EQ(kd["margin"].get<double>(),
+            problem_inflation_margin(make_scenario("cubicles:robots=1,scale=25"), MotionSpacing::resolution(0.005)));
+}
+
+TEST(CliPlanOmplStack, WhatOmplCannotRunExitsTwoNamingIt) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--planner", "mplb"}, "mplb has no OMPL 1.5 planner; OMPL has sprm_star (PRMstar)"},
+      {{"--planner", "sprm_star", "--connect", "rnn"}, "OMPL's PRMstar connects by K-NN only"},
+      {{"--planner", "rrt_star", "--connect", "rnn-heuristic"}, "OMPL's planners take knn or rnn"},
+      {{"--planner", "rrt_star", "--step", "0.1"}, "give --res, not --step"},
+      {{"--planner", "rrt_star", "--eta", "2"}, "--eta is nncd's"},
+      {{"--planner", "rrt_star", "--new-state-check", "separate"}, "checks the new state in the motion"},
+      {{"--planner", "sprm_star", "--neighborhoods", "all-pairs"}, "one neighbourhood per vertex"},
+      {{"--planner", "fmt_star", "--nn", "kd_tree"}, "FMT has no setNearestNeighbors"},
+      {{"--planner", "rrt_star", "--nn", "octree"}, "octree"},
+      {{"--planner", "rrt_star", "--nn-option", "leaf_size=4"}, "--nn-option"},
+      {{"--planner", "rrt_star", "--res", "0"}, "--res: expected a positive"},
+  };
+  for (const auto& [extra, words] : cases) {
+    std::vector<std::string> args = {"plan", "--stack", "ompl", "--scenario", "hypercube:d=2"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliResult r = run(args);
+    EXPECT_EQ(r.code, 2) << words;
+    EXPECT_NE(r.err.find(words), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  const CliResult r = run({"plan", "--stack", "paper", "--planner", "rrt_star", "--scenario", "hypercube:d=2"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--stack: 'paper' is not a stack; expected nncd"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -31,8 +31,9 @@
 // kd_tree through nncd::use_nncd_nearest_neighbors (nncd/ompl/), the one
 // line an OMPL user writes. nncd::OmplProfiler then times whichever it is
 // (TimedOmplNn) and the motion validator; CD is TimedValidityChecker
-// (ompl_timed.hpp). FMT has no setNearestNeighbors in 1.5.2, but its
-// setup() keeps an nn_ already set, so a subclass sets the timed one first.
+// (ompl_timed.hpp). LBTRRT and FMT are the library's OmplLbtRrt and OmplFmt
+// (nncd/ompl/planners.hpp: the iteration count, the timed NN), which
+// `nncd plan --stack ompl` runs with its own budgets.
 
 #include <functional>
 #include <memory>
@@ -51,6 +52,7 @@
 
 #include "nncd/collision/checker.hpp"
 #include "nncd/ompl/nearest_neighbors.hpp"
+#include "nncd/ompl/planners.hpp"
 #include "nncd/ompl/profile.hpp"
 #include "nncd/profile/profile.hpp"
 #include "peers/ompl_timed.hpp"
@@ -70,24 +72,6 @@ struct OmplPeer {
   std::function<ompl::base::PlannerPtr(const ompl::base::ProblemDefinitionPtr&, const OmplBudget&, bool on_nncd)> make;
   /// The condition that ends its run.
   std::function<std::function<bool()>(const ompl::base::Planner&, const OmplBudget&, const OmplProfiler&)> done;
-};
-
-/// LBTRRT with its iteration count readable (1.5.2 keeps it protected).
-class LbtRrtPeer final : public ompl::geometric::LBTRRT {
- public:
-  using LBTRRT::LBTRRT;
-  unsigned iterations() const { return iterations_; }
-};
-
-/// FMT with the timed NN: set before FMT::setup(), which keeps it (it
-/// finds the OmplProfiler's scope, which is current around setup()).
-class FmtPeer final : public ompl::geometric::FMT {
- public:
-  using FMT::FMT;
-  void setup() override {
-    if (!nn_) nn_ = std::make_shared<TimedOmplNn<Motion*>>();
-    FMT::setup();
-  }
 };
 
 /// A planner of type P on pdef, on nncd's backend if asked.
@@ -118,14 +102,14 @@ inline const std::vector<OmplPeer>& ompl_peers() {
         prm,
         {"LazyPRMstar", false, make_planner<og::LazyPRMstar>, milestones(&OmplBudget::samples, 2)},
         rrt,
-        {"LBTRRT", false, make_planner<LbtRrtPeer>,
+        {"LBTRRT", false, make_planner<OmplLbtRrt>,
          [](const ompl::base::Planner& p, const OmplBudget& b, const OmplProfiler&) {
            return std::function<bool()>(
-               [&p, n = b.samples] { return static_cast<const LbtRrtPeer&>(p).iterations() >= n; });
+               [&p, n = b.samples] { return static_cast<const OmplLbtRrt&>(p).iterations() >= n; });
          }},
         {"FMT", false,
          [](const ompl::base::ProblemDefinitionPtr& pdef, const OmplBudget& b, bool) -> ompl::base::PlannerPtr {
-           auto planner = std::make_shared<FmtPeer>(pdef->getSpaceInformation());
+           auto planner = std::make_shared<OmplFmt>(pdef->getSpaceInformation());
            planner->setProblemDefinition(pdef);
            planner->setNumSamples(static_cast<unsigned>(b.vertices > 2 ? b.vertices - 2 : 1));
            planner->setExtendedFMT(false);  // see the header comment
