@@ -8,7 +8,9 @@ figure and table of the paper and prints no NaN, that the output is the same
 byte for byte when built twice, and that a malformed runs file is refused with
 its name and line. tests/data/study_tiny.jsonl is a few jobs per experiment cut
 from real quick runs (the Fig. 8 jobs are failures: the binary predated
---inflate), so the report's handling of failed jobs is exercised too.
+--inflate), so the report's handling of failed jobs is exercised too; its
+OMPL-stack jobs (`nncd plan --stack ompl`) were run at four of those points
+of Figs. 6b and 7 each.
 """
 
 import argparse
@@ -29,9 +31,11 @@ NNCD = os.path.join(ROOT, "build", "bin", "nncd")
 FIGURES = ["fig1_mplb_breakdown", "fig3_mplb_chi", "fig4_rrt_star_chi_d", "fig5_rrt_star_breakdown_d",
            "fig4_rrt_star_chi_d_open", "fig5_rrt_star_breakdown_d_open",
            "fig6a_sprm_star_rnn", "fig6b_sprm_star_knn", "fig7_lbt_rrt_chi_m", "fig8_rrt_star_chi_res",
-           "fig9b_lazy_sprm_star_cost", "beyond_nn_backends"]
+           "fig9b_lazy_sprm_star_cost", "beyond_nn_backends", "stacks_sprm_star_hypercube_ompl",
+           "stacks_lbt_rrt_polygons_ompl"]
 HEADINGS = ["Fig. 1", "Fig. 3", "Table 2", "Fig. 4", "Fig. 5", "Table 3", "Fig. 6a", "Fig. 6b", "Fig. 7",
-            "Table 4", "Fig. 8", "Table 5", "Fig. 9b", "NN backend", "Unit-ball volumes", "Machine, build"]
+            "Table 4", "Fig. 8", "Table 5", "Fig. 9b", "NN backend", "Unit-ball volumes", "Machine, build",
+            "Both stacks"]
 
 
 def build(out, runs=os.path.join(DATA, "study_tiny.jsonl")):
@@ -123,6 +127,51 @@ class ReportFromTinyRun(unittest.TestCase):
         proc = build(os.path.join(self.tmp.name, "c"), runs=bad)
         self.assertEqual(proc.returncode, 2)
         self.assertIn(f"{bad}:3:", proc.stderr)
+
+
+class BothStacksSection(unittest.TestCase):
+    """The stacks section decides, from synthetic runs, each stack's verdict and
+    whether a difference is the algorithm's or the primitives' constants'."""
+
+    @staticmethod
+    def run_record(exp, d, seed, chi, cd_calls, cd_s, nn_calls, nn_s):
+        counts = {"nn": 0, "knn": nn_calls, "rnn": 0, "ap": 0, "cd": cd_calls}
+        time_s = {"nn": 0.0, "knn": nn_s, "rnn": 0.0, "ap": 0.0, "cd": cd_s, "total": cd_s + nn_s}
+        return {"job": {"experiment": exp, "point": {"connect": "knn", "mu": 0.25, "d": d, "n": 100}, "seed": seed},
+                "result": {"chi": chi, "counts": counts, "time_s": time_s, "scenario": f"hypercube:d={d},mu=0.25"}}
+
+    def section(self, ompl_work, ompl_cost):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.stacks import pair_section
+        records = []
+        for d in (2, 4, 8, 16):
+            for seed in (1, 2):
+                # nncd's chi falls with d, OMPL's rises, as the paper's Fig. 6b.
+                records.append(self.run_record("sprm_star_hypercube", d, seed, 10.0 / d, 1000, 1.0, 100, 1.0))
+                records.append(self.run_record("sprm_star_hypercube_ompl", d, seed, float(d), int(1000 * ompl_work),
+                                               ompl_cost, 100, 1.0))
+        with tempfile.TemporaryDirectory() as tmp:
+            body, verdicts = pair_section(Study({}, records), Figures(tmp), "sprm_star_hypercube_ompl",
+                                          "sprm_star_hypercube", "Fig. 6b", "d", "d", "mu", {"connect": "knn"},
+                                          "PRMstar", {"chi_trend": 1})
+        return "\n".join(b for b in body if b), verdicts
+
+    def test_verdict_per_stack(self):
+        text, verdicts = self.section(1.0, 3.0)
+        self.assertEqual(verdicts["nncd"], "**Differs.**")
+        self.assertEqual(verdicts["OMPL"], "**Agrees.**")
+        self.assertIn("nncd, mu = 0.25: chi falls", text)
+        self.assertIn("OMPL, mu = 0.25: chi rises", text)
+
+    def test_same_work_other_cost_is_the_constants(self):
+        text, _ = self.section(1.0, 3.0)
+        self.assertIn("comes from the primitives' constants", text)
+
+    def test_other_work_same_cost_is_the_algorithm(self):
+        text, _ = self.section(3.0, 3.0)  # three times the calls at the same seconds per call
+        self.assertIn("comes from the algorithm: different work", text)
 
 
 if __name__ == "__main__":

@@ -88,6 +88,13 @@ def plan(planner, scenario, n, *extra):
 PAPER_BATCH = ("--neighborhoods", "per-vertex")
 
 
+# The paper's software stack: OMPL's planner of the same algorithm, OMPL's
+# GNAT and motion validator, nncd's checker underneath (`nncd plan --stack
+# ompl`; nncd/ompl/planners.hpp). Its experiments are named <nncd's>_ompl
+# and have the same points, so the report sets the two stacks side by side.
+OMPL_STACK = ("--stack", "ompl")
+
+
 def point_key(point):
     return ",".join(f"{k}={v}" for k, v in point.items())
 
@@ -141,6 +148,18 @@ rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES)
 rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
 
 
+def rrt_star_against_d_ompl(name, scene):
+    """Figs. 4, 5 on the paper's stack: OMPL's RRTstar with R-NN (the paper
+    counts #R-NN), the same scenes and iterations."""
+    def build(mode):
+        return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"], log, "ompl_RRTstar", est)
+                for point, argv, log, _, est in rrt_star_against_d(name, scene)(mode)]
+    return build
+
+
+rrt_star_cubicles_open_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_open_d_ompl", CUBICLES + "furniture=0,")
+
+
 def sprm_star_hypercube(mode):
     # Fig. 6a (R-NN) and 6b (K-NN): sPRM* on the d-dimensional hypercube with
     # a centred obstacle of measure mu, n = 5000 vertices (samples drawn:
@@ -159,6 +178,23 @@ def sprm_star_hypercube(mode):
                 out.append(({"connect": connect, "mu": mu, "d": d, "n": n},
                             plan("sprm_star", scenario, samples, "--connect", connect, *PAPER_BATCH),
                             f"sprm_star_hypercube {scenario} n={n}", f"nncd_sprm_star_{connect}", est))
+    return out
+
+
+def sprm_star_hypercube_ompl(mode):
+    # Fig. 6b on the paper's stack: OMPL's PRMstar (K-NN only) until n valid
+    # milestones besides start and goal, the roadmap nncd's sPRM* builds
+    # from n / (1 - mu) samples.
+    out = []
+    for point, argv, log, _, est in sprm_star_hypercube(mode):
+        if point["connect"] != "knn":
+            continue
+        argv = list(argv)
+        argv[argv.index("--n") + 1] = str(point["n"])
+        i = argv.index("--neighborhoods")
+        del argv[i:i + 2]
+        out.append((point, argv + list(OMPL_STACK), log.replace("sprm_star_hypercube", "sprm_star_hypercube_ompl"),
+                    "ompl_PRMstar", est))
     return out
 
 
@@ -190,6 +226,21 @@ def rrt_star_cubicles_res(mode):
     res = [0.00125, 0.0025, 0.005, 0.01]
     return [({"res": r, "N": n}, plan("rrt_star", CUBICLES + "robots=1", n, "--res", r, "--inflate"),
              f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
+
+
+def lbt_rrt_polygons_ompl(mode):
+    # Fig. 7 on the paper's stack: OMPL's LBTRRT (K-NN, its only scheme).
+    return [(point, argv + list(OMPL_STACK) + ["--connect", "knn"],
+             log.replace("lbt_rrt_polygons", "lbt_rrt_polygons_ompl"), "ompl_LBTRRT", est)
+            for point, argv, log, _, est in lbt_rrt_polygons(mode)]
+
+
+def rrt_star_cubicles_res_ompl(mode):
+    # Fig. 8 on the paper's stack: OMPL's RRTstar (R-NN) and its motion
+    # validator at RES, the same inflated robot.
+    return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"],
+             log.replace("rrt_star_cubicles_res", "rrt_star_cubicles_res_ompl"), "ompl_RRTstar", est)
+            for point, argv, log, _, est in rrt_star_cubicles_res(mode)]
 
 
 def lazy_sprm_star_cost(mode):
@@ -237,6 +288,14 @@ EXPERIMENTS = [
     Experiment("lbt_rrt_polygons", "Fig. 7, Table 4", lbt_rrt_polygons),
     Experiment("rrt_star_cubicles_res", "Fig. 8, Table 5", rrt_star_cubicles_res),
     Experiment("lazy_sprm_star_cost", "Fig. 9b", lazy_sprm_star_cost),
+    # The paper's stack (OMPL's planners), beside nncd's: fewer runs per point.
+    Experiment("rrt_star_cubicles_open_d_ompl", "Fig. 4, Fig. 5 on OMPL's RRTstar", rrt_star_cubicles_open_d_ompl,
+               {"quick": 3, "full": 20}),
+    Experiment("sprm_star_hypercube_ompl", "Fig. 6b on OMPL's PRMstar", sprm_star_hypercube_ompl,
+               {"quick": 3, "full": 20}),
+    Experiment("lbt_rrt_polygons_ompl", "Fig. 7 on OMPL's LBTRRT", lbt_rrt_polygons_ompl, {"quick": 3, "full": 20}),
+    Experiment("rrt_star_cubicles_res_ompl", "Fig. 8 on OMPL's RRTstar", rrt_star_cubicles_res_ompl,
+               {"quick": 3, "full": 20}),
     Experiment("nn_backends", "beyond the paper: NN backends", nn_backends),
 ]
 

@@ -21,6 +21,7 @@ from .sections.mplb import section_mplb
 from .sections.radii import section_radii
 from .sections.res import section_res
 from .sections.rrt_d import RRT_D_SCENES, section_rrt_d
+from .sections.stacks import section_stacks
 
 
 def build_report(runs_path, radii_path, bench_path, out_dir, nncd):
@@ -32,7 +33,7 @@ def build_report(runs_path, radii_path, bench_path, out_dir, nncd):
     sections = [section_header(header, study, runs_path), section_mplb(study, figures),
                 *(section_rrt_d(study, figures, *scene) for scene in RRT_D_SCENES),
                 section_hypercube(study, figures), section_lbt(study, figures, nncd), section_res(study, figures),
-                section_lazy(study, figures), section_backends(study, figures), section_radii(radii, radii_path),
+                section_lazy(study, figures), section_stacks(study, figures), section_backends(study, figures), section_radii(radii, radii_path),
                 section_bench(bench, bench_path)]
     sections = [s for s in sections if s]
     toc = "\n".join(f"- [{s.title}](#{s.anchor})" for s in sections)

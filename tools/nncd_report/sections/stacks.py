@@ -1,0 +1,150 @@
+"""Both software stacks: the experiments whose planner OMPL 1.5 has also run
+on the paper's stack (`nncd plan --stack ompl`: OMPL's planner of the same
+algorithm, its GNAT and motion validator, nncd's checker underneath), beside
+nncd's own planners. Per figure: chi on both stacks, the paper's trend
+decided on each, and whether a difference between them comes from the
+algorithm (the two planners do different amounts of work: their counts
+differ) or from the primitives' constants (the same work at another cost
+per call)."""
+
+import math
+
+import numpy as np
+
+from ..formatting import DASH, fmt, fmt_stat, table
+from ..paper import PAPER
+from ..plots import chi_plot
+from ..runs import chi, count, str_sort, t_nn
+from ..stats import by_point, trend, trend_word, verdict
+from .common import Section, scenario_note
+
+# (OMPL's experiment, nncd's, figure, x key, x label, group key or None, nncd's filter, OMPL planner, paper claim)
+PAIRS = [
+    ("rrt_star_cubicles_open_d_ompl", "rrt_star_cubicles_open_d", "Fig. 4", "d", "d (C-space dimension)", "N", {},
+     "RRTstar", PAPER["fig4"]),
+    ("sprm_star_hypercube_ompl", "sprm_star_hypercube", "Fig. 6b", "d", "d", "mu", {"connect": "knn"}, "PRMstar",
+     PAPER["fig6b"]),
+    ("lbt_rrt_polygons_ompl", "lbt_rrt_polygons", "Fig. 7", "polygons", "polygons (m grows with them)", "sequence",
+     {}, "LBTRRT", PAPER["fig7"]),
+    ("rrt_star_cubicles_res_ompl", "rrt_star_cubicles_res", "Fig. 8", "res", "RES", None, {}, "RRTstar",
+     PAPER["fig8"]),
+]
+
+# Counts within this factor of each other: the two planners do the same work.
+SAME_WORK = 1.5
+
+
+def within(v):
+    """Two stacks' ratio small enough to call the same."""
+    return v is not None and 1 / SAME_WORK <= v <= SAME_WORK
+
+
+def nn_calls(r):
+    c = r["counts"]
+    return c["nn"] + c["knn"] + c["rnn"] + c.get("ap", 0)
+
+
+def per_call(seconds, calls):
+    return lambda r: seconds(r) / calls(r) if calls(r) else None
+
+
+def geo_median(ratios):
+    v = [x for x in ratios if x is not None and x > 0 and math.isfinite(x)]
+    return float(np.exp(np.median(np.log(v)))) if v else None
+
+
+def ratio(a, b):
+    return a / b if a is not None and b not in (None, 0) else None
+
+
+def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, where, planner, paper):
+    groups = study.values(ompl_exp, group) if group else [None]
+    series, verdicts, words = [], {}, []
+    for stack, exp, filt in (("nncd", nncd_exp, where), ("OMPL", ompl_exp, {})):
+        signs, any_runs = [], False
+        agreeing, differing = [], []
+        for g in groups:
+            sel = dict(filt, **({group: g} if group else {}))
+            pts = sorted((p for p in study.of(exp, **sel) if p.runs), key=lambda p: p.point[x])
+            label = f"{stack}" + (f", {group} = {g:g}" if group and isinstance(g, (int, float)) else
+                                  f", {group} = {g}" if group else "")
+            series.append((label, [(p.point[x], p) for p in pts]))
+            any_runs = any_runs or bool(pts)
+            tr = trend(pts, by_point(x), chi)
+            signs.append(tr.sign)
+            words.append(f"{label}: chi {tr}")
+            if pts and group:
+                (agreeing if tr.sign == paper["chi_trend"] else differing).append(f"{group} = {g:g}" if isinstance(
+                    g, (int, float)) else f"{group} = {g}")
+        # The trend the paper states, at every group (every N, mu, sequence);
+        # where it holds at some groups only, the verdict names them.
+        verdicts[stack] = verdict(all(s == paper["chi_trend"] for s in signs) if any_runs else None)
+        if agreeing and differing:
+            verdicts[stack] = f"**Agrees at {', '.join(agreeing)}; differs at {', '.join(differing)}.**"
+    plot = chi_plot(figures, f"stacks_{ompl_exp}", f"{figure}: chi on both stacks ({planner} vs nncd)", xlabel,
+                    series)
+    # Matched points: the same point key on both stacks.
+    rows, work, cd_cost, nn_cost, chis = [], [], [], [], []
+    order = (lambda p: (str_sort(p.point.get(group)), str_sort(p.point[x]))) if group else \
+        (lambda p: str_sort(p.point[x]))
+    for p in sorted((p for p in study.of(ompl_exp) if p.runs), key=order):
+        sel = dict(where, **{k: v for k, v in p.point.items()})
+        q = next((q for q in study.of(nncd_exp, **sel) if q.runs), None)
+        if q is None:
+            continue
+        r_cd = ratio(p.mean(count("cd")), q.mean(count("cd")))
+        r_nn = ratio(p.mean(nn_calls), q.mean(nn_calls))
+        c_cd = ratio(p.mean(per_call(lambda r: r["time_s"]["cd"], count("cd"))),
+                     q.mean(per_call(lambda r: r["time_s"]["cd"], count("cd"))))
+        c_nn = ratio(p.mean(per_call(t_nn, nn_calls)), q.mean(per_call(t_nn, nn_calls)))
+        r_chi = ratio(p.mean(chi), q.mean(chi))
+        work += [r_cd, r_nn]
+        cd_cost.append(c_cd)
+        nn_cost.append(c_nn)
+        chis.append(r_chi)
+        rows.append([", ".join(f"{k}={v:g}" if isinstance(v, float) else f"{k}={v}" for k, v in p.point.items()
+                               if k not in where), fmt_stat(q.stat(chi)), fmt_stat(p.stat(chi)), fmt(r_cd, 2),
+                     fmt(r_nn, 2), fmt(c_cd, 2), fmt(c_nn, 2)])
+    body = [f"### {figure} on both stacks: OMPL's {planner} beside nncd's planner\n\n"
+            "Claim checked here: the paper's trend of chi (its own section adds the figure's other criteria).",
+            scenario_note(study, ompl_exp),
+            plot,
+            table(["point", "chi nncd [p20, p80]", "chi OMPL [p20, p80]", "#CD OMPL / nncd", "#NN calls OMPL / nncd",
+                   "s per CD call OMPL / nncd", "s per NN call OMPL / nncd"], rows)]
+    if rows:
+        cd_w, nn_w = geo_median(work[0::2]), geo_median(work[1::2])
+        chi_r, cd_r, nn_r = geo_median(chis), geo_median(cd_cost), geo_median(nn_cost)
+        same_work = within(cd_w) and within(nn_w)
+        same_cost = within(cd_r) and within(nn_r)
+        counts = f"OMPL's planner makes {fmt(cd_w, 2)} times nncd's CD calls and {fmt(nn_w, 2)} times its NN calls"
+        source = ("neither: the two stacks do the same work at the same cost per call" if same_work and same_cost
+                  else f"the primitives' constants: the same work ({counts}) at another cost per call" if same_work
+                  else f"the algorithm: different work ({counts}) at about the same cost per call" if same_cost
+                  else f"both the algorithm ({counts}) and the primitives' constants")
+        expected = trend_word(paper["chi_trend"])
+        body.append(
+            f"**Paper vs both stacks ({figure}).** The paper: chi {expected} with {x}. "
+            f"Ours: {'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: "
+            f"{verdicts['OMPL']} OMPL's chi is {fmt(chi_r, 2)} times nncd's (median over the points); a CD "
+            f"call costs {fmt(cd_r, 2)} times and an NN call {fmt(nn_r, 2)} times nncd's there. The difference "
+            f"comes from {source}.")
+    return body, verdicts
+
+
+def section_stacks(study, figures):
+    body = ["Every experiment whose planner OMPL 1.5 has runs again on the paper's software stack "
+            "(`nncd plan --stack ompl`: OMPL's planner of the same algorithm, OMPL's GNAT and motion validator, "
+            "nncd's checker underneath), with the same points. A figure whose claim holds on one stack and not the "
+            "other is explained by the counts and the cost per call below."]
+    summary = []
+    for pair in PAIRS:
+        ompl_exp, nncd_exp, figure = pair[0], pair[1], pair[2]
+        if not study.of(ompl_exp):
+            body.append(f"### {figure} on both stacks\n\nThis runs file has no job of experiment `{ompl_exp}`.")
+            continue
+        part, verdicts = pair_section(study, figures, *pair)
+        body += [b for b in part if b]
+        summary.append([figure, pair[7], verdicts["nncd"], verdicts["OMPL"]])
+    if summary:
+        body.insert(1, table(["figure", "OMPL planner", "nncd's stack", "OMPL's stack"], summary) or DASH)
+    return Section("stacks", "Both stacks: the paper's figures on OMPL's planners and on nncd's", body)
