@@ -73,7 +73,8 @@ target_link_libraries(test_collision PRIVATE nncd::collision)
 
 nncd_test(test_io test_io.cpp test_omplapp.cpp test_ompl_benchmark_log.cpp)
 target_link_libraries(test_io PRIVATE nncd::io nncd::scenario nncd_peers)
-target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_compile_definitions(test_io PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                           NNCD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 nncd_test(test_scenario test_scenario.cpp)
 target_link_libraries(test_scenario PRIVATE nncd::scenario)

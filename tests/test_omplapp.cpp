@@ -20,6 +20,7 @@
 #include "nncd/core/rng.hpp"
 #include "nncd/io/omplapp_cfg.hpp"
 #include "nncd/scenario/omplapp_problem.hpp"
+#include "nncd/scenario/scenario.hpp"
 #include "peers/omplapp_fcl.hpp"
 
 namespace nncd {
@@ -288,6 +289,52 @@ std::vector<double> se3(double x, double y, double z, const Eigen::Quaterniond& 
   return {x, y, z, q.x(), q.y(), q.z(), q.w()};
 }
 Eigen::Quaterniond about(const Vec3& axis, double angle) { return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)); }
+
+// tests/data/omplapp/3D/cubicles.cfg, the study's --omplapp fixture, is
+// nncd's cubicles:robots=1,scale=25 as OMPL.app files: its robot centred on
+// its vertex mean, so the same poses, moved by that offset, get the same
+// answers (and its start and goal are the scenario's).
+TEST_F(OmplAppProblem, TheStudysOmplAppFixtureIsTheCubiclesScenario) {
+  const Problem file = load_omplapp_problem(std::string(NNCD_TEST_DATA_DIR) + "/omplapp/3D/cubicles.cfg");
+  const Problem scenario = make_scenario("cubicles:robots=1,scale=25");
+  EXPECT_EQ(file.triangle_count(), scenario.triangle_count());
+  EXPECT_EQ(file.lower, scenario.lower);
+  EXPECT_EQ(file.upper, scenario.upper);
+  const Vec3 offset = Vec3(file.start[0], file.start[1], file.start[2]) -
+                      Vec3(scenario.start[0], scenario.start[1], scenario.start[2]);
+  const auto moved = [&](const std::vector<double>& q) {
+    const Eigen::Quaterniond r(q[6], q[3], q[4], q[5]);
+    const Vec3 t = Vec3(q[0], q[1], q[2]) + r * offset;
+    return std::vector<double>{t.x(), t.y(), t.z(), q[3], q[4], q[5], q[6]};
+  };
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_NEAR(moved(scenario.goal)[k], file.goal[k], 1e-9) << k;
+  Rng rng(21);
+  std::vector<std::vector<double>> poses, moved_poses;
+  for (int i = 0; i < 400; ++i) {
+    std::vector<double> q(7);
+    for (std::size_t k = 0; k < 3; ++k) q[k] = rng.uniform(scenario.lower[k], scenario.upper[k]);
+    double n = 0.0;
+    for (std::size_t k = 3; k < 7; ++k) n += (q[k] = rng.normal()) * q[k];
+    for (std::size_t k = 3; k < 7; ++k) q[k] /= std::sqrt(n);
+    // The reference points differ (frame origin, vertex mean), so do the
+    // bounds tests: poses whose moved point leaves the box are not compared.
+    const std::vector<double> m = moved(q);
+    bool inside = true;
+    for (std::size_t k = 0; k < 3; ++k) inside = inside && m[k] >= file.lower[k] && m[k] <= file.upper[k];
+    if (!inside) continue;
+    poses.push_back(q);
+    moved_poses.push_back(m);
+  }
+  ASSERT_GT(poses.size(), 300u);
+  const std::vector<bool> a = answers(scenario, poses), b = answers(file, moved_poses);
+  int valid = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i], b[i]) << "pose " << i;
+    valid += a[i];
+  }
+  EXPECT_GT(valid, 40);
+  EXPECT_LT(valid, static_cast<int>(poses.size()) - 40);
+}
 
 TEST_F(OmplAppProblem, WallHole) {
   const Problem p = load_omplapp_problem(kProblems + "wall_hole.cfg");

@@ -183,6 +183,34 @@ def main():
     check(study.unregistered_names(registry, [fake]) == ["--planner prm", "--scenario maze:seed=1"],
           "unregistered names in a job are reported")
 
+    # --omplapp DIR: the single-robot cubicles jobs plan on DIR/3D/cubicles.cfg
+    # (here the fixture in OMPL.app's layout), every other job as without it.
+    fixture = os.path.join(ROOT, "tests", "data", "omplapp")
+    cfg = os.path.abspath(os.path.join(fixture, "3D", "cubicles.cfg"))
+    with_dir, without = study.enumerate_jobs("quick", omplapp=fixture), study.enumerate_jobs("quick")
+    on_cfg = [j for j in with_dir if "--problem" in j.argv]
+    check({j.experiment for j in on_cfg} == {"rrt_star_cubicles_d", "rrt_star_cubicles_res",
+                                             "rrt_star_cubicles_res_ompl", "lazy_sprm_star_cost"},
+          "--omplapp: Fig. 8, Fig. 9b and Figs. 4-5 at l = 1 plan on OMPL.app's cubicles.cfg")
+    check(all(j.argv[j.argv.index("--problem") + 1] == cfg and "--scenario" not in j.argv for j in on_cfg) and
+          all(j.point["robots"] == 1 for j in on_cfg if "robots" in j.point),
+          "--omplapp: those jobs name the file and only one-robot points move to it")
+    check(len(with_dir) == len(without) and not any("--problem" in j.argv for j in without) and
+          [j.argv for j in with_dir if "--problem" not in j.argv] ==
+          [j.argv for j in without if j.id in {k.id for k in with_dir if "--problem" not in k.argv}],
+          "--omplapp: the same jobs otherwise, and none on a file without it")
+    missing = run(PY, STUDY, "--list", "--omplapp", os.path.join(ROOT, "tests", "data"), expect=1)
+    check("no 3D/cubicles.cfg there" in missing.stderr, "--omplapp without 3D/cubicles.cfg is refused, naming it")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "omplapp")
+        run(PY, STUDY, "--tiny", "--only", "rrt_star_cubicles_res,lazy_sprm_star_cost", "--omplapp", fixture,
+            "--nncd", nncd, "--jobs", "2", "--out", out)
+        head, jobs = read_runs(os.path.join(out, "runs.jsonl"))
+        scenes = {r["result"]["scenario"] for r in jobs.values() if "result" in r}
+        check(head.get("omplapp") == os.path.abspath(fixture) and not any("error" in r for r in jobs.values()) and
+              cfg in scenes, f"--omplapp: a tiny run plans on the file and records it ({sorted(scenes)})")
+
     with tempfile.TemporaryDirectory() as tmp:
         whole, shards = os.path.join(tmp, "whole"), os.path.join(tmp, "shards")
         common = [PY, STUDY, "--tiny", "--nncd", nncd]

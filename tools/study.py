@@ -7,7 +7,13 @@ machine, shard or rerun enumerates the very same jobs in the same order and
 with the same index; its sha256 (the "manifest") ties shards together.
 
   tools/study.py [--full | --tiny] [--seeds K] [--only EXP,...] [--jobs N] [--shard i/N]
-                 [--out DIR] [--nncd PATH] [--fresh] [--list]
+                 [--out DIR] [--nncd PATH] [--fresh] [--list] [--omplapp DIR]
+
+--omplapp DIR (or $NNCD_OMPLAPP): an OMPL.app resources/ folder. The
+single-robot experiments (Fig. 8, Fig. 9b's cubicles and the l = 1 point of
+Figs. 4-5 on the furnished scene) then run on DIR/3D/cubicles.cfg and its
+meshes; the others stay on nncd's scenes. The job list, and so the manifest,
+is then a function of DIR's path too: shards must name the same one.
 
 writes DIR/runs.jsonl (or DIR/runs.shard-<i>-of-<N>.jsonl), JSON Lines:
   line 1  header: {"nncd_study": 1, "mode", "manifest", "jobs_total",
@@ -73,12 +79,43 @@ class Experiment:
     """One experiment of the paper: the figures and tables its runs feed."""
     name: str
     figures: str  # e.g. "Fig. 4, Fig. 5, Table 3"
-    build: object  # (mode) -> [(point, argv without --seed, log experiment, log planner, est_s)]
+    build: object  # (mode, Scenes) -> [(point, argv without --seed, log experiment, log planner, est_s)]
     seeds: dict = field(default_factory=lambda: {"quick": 5, "full": 50})
 
 
 def plan(planner, scenario, n, *extra):
-    return ["plan", "--planner", planner, "--scenario", scenario, "--n", str(n), *map(str, extra)]
+    return ["plan", "--planner", planner, *scene_args(scenario), "--n", str(n), *map(str, extra)]
+
+
+class Scenes:
+    """Where the cubicles experiments' single robot plans: nncd's scenario, or
+    OMPL.app's own cubicles.cfg when the user has it (--omplapp DIR)."""
+
+    def __init__(self, omplapp=None):
+        self.cfg = None
+        if omplapp:
+            cfg = os.path.abspath(os.path.join(omplapp, "3D", "cubicles.cfg"))
+            if not os.path.isfile(cfg):
+                raise SystemExit(f"study: --omplapp {omplapp}: no 3D/cubicles.cfg there (expected OMPL.app's "
+                                 "resources/ folder, which has 3D/cubicles.cfg beside its meshes)")
+            self.cfg = cfg
+
+    def one_robot(self, scenario):
+        """OMPL.app's cubicles.cfg in place of a one-robot cubicles scenario, when given."""
+        return PROBLEM_PREFIX + self.cfg if self.cfg else scenario
+
+
+# A scene that is an OMPL.app problem file: "--problem PATH" in the argv.
+PROBLEM_PREFIX = "problem:"
+
+
+def scene_args(scene):
+    return ["--problem", scene[len(PROBLEM_PREFIX):]] if scene.startswith(PROBLEM_PREFIX) else ["--scenario", scene]
+
+
+def scene_label(scene):
+    """How a point names its scene: the scenario spec, or omplapp:<file>."""
+    return "omplapp:" + os.path.basename(scene) if scene.startswith(PROBLEM_PREFIX) else scene
 
 
 # The paper's batch planners query one R-NN per vertex (its footnote: "AP can
@@ -107,7 +144,7 @@ def point_key(point):
 # valid), the samples drawn are scaled so that the valid ones, the paper's n,
 # land near its values; the report plots against the measured vertices.
 
-def mplb_grid3d(mode):
+def mplb_grid3d(mode, scenes):
     # Fig. 1, Fig. 3, Table 2: MPLB on the 3D grid against n, the valid
     # samples (the paper's 1,600 ... 12,800). On grid3d:cells=2 about 1
     # sample in 11 is valid, so the samples drawn are ~11 n; MPLB solves
@@ -118,18 +155,21 @@ def mplb_grid3d(mode):
              n / 2300) for n in ns]
 
 
-def rrt_star_against_d(name, scene):
+def rrt_star_against_d(name, scene, omplapp_l1=False):
     """Fig. 4, Fig. 5, Table 3: RRT* on a cubicles scene, l = 1..6 robots
     (d = 6 l; the paper's l = 2..6, l = 1 as a reference where the tree
-    grows), for several N (Fig. 5 and Table 3 at the largest)."""
-    def build(mode):
+    grows), for several N (Fig. 5 and Table 3 at the largest); l = 1 on
+    OMPL.app's cubicles.cfg when the user has it and omplapp_l1."""
+    def build(mode, scenes):
         iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
         out = []
         for robots in range(1, 7):
             for n in iterations:
                 scenario = f"{scene}robots={robots}"
+                if robots == 1 and omplapp_l1:
+                    scenario = scenes.one_robot(scenario)
                 out.append(({"robots": robots, "d": 6 * robots, "N": n}, plan("rrt_star", scenario, n),
-                            f"{name} {scenario} N={n}", "nncd_rrt_star", n / 2.5e4))
+                            f"{name} {scene_label(scenario)} N={n}", "nncd_rrt_star", n / 2.5e4))
         return out
     return build
 
@@ -144,23 +184,23 @@ def rrt_star_against_d(name, scene):
 # rooms (furniture=0: walls and doorways only) are closer to OMPL.app's; the
 # study runs both.
 CUBICLES = "cubicles:scale=25,sections=1,"
-rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES)
+rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES, omplapp_l1=True)
 rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
 
 
 def rrt_star_against_d_ompl(name, scene):
     """Figs. 4, 5 on the paper's stack: OMPL's RRTstar with R-NN (the paper
     counts #R-NN), the same scenes and iterations."""
-    def build(mode):
+    def build(mode, scenes):
         return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"], log, "ompl_RRTstar", est)
-                for point, argv, log, _, est in rrt_star_against_d(name, scene)(mode)]
+                for point, argv, log, _, est in rrt_star_against_d(name, scene)(mode, scenes)]
     return build
 
 
 rrt_star_cubicles_open_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_open_d_ompl", CUBICLES + "furniture=0,")
 
 
-def sprm_star_hypercube(mode):
+def sprm_star_hypercube(mode, scenes):
     # Fig. 6a (R-NN) and 6b (K-NN): sPRM* on the d-dimensional hypercube with
     # a centred obstacle of measure mu, n = 5000 vertices (samples drawn:
     # n / (1 - mu), so that n of them are valid in expectation).
@@ -181,12 +221,12 @@ def sprm_star_hypercube(mode):
     return out
 
 
-def sprm_star_hypercube_ompl(mode):
+def sprm_star_hypercube_ompl(mode, scenes):
     # Fig. 6b on the paper's stack: OMPL's PRMstar (K-NN only) until n valid
     # milestones besides start and goal, the roadmap nncd's sPRM* builds
     # from n / (1 - mu) samples.
     out = []
-    for point, argv, log, _, est in sprm_star_hypercube(mode):
+    for point, argv, log, _, est in sprm_star_hypercube(mode, scenes):
         if point["connect"] != "knn":
             continue
         argv = list(argv)
@@ -198,7 +238,7 @@ def sprm_star_hypercube_ompl(mode):
     return out
 
 
-def lbt_rrt_polygons(mode):
+def lbt_rrt_polygons(mode, scenes):
     # Fig. 7, Table 4: LBT-RRT (epsilon 0.4) with 8 robots among a growing
     # number of random polygons, two random sequences (the scenario's seed).
     # Our polygons leave less room than OMPL.app's: with 8 robots the tree
@@ -214,7 +254,7 @@ def lbt_rrt_polygons(mode):
     return out
 
 
-def rrt_star_cubicles_res(mode):
+def rrt_star_cubicles_res(mode, scenes):
     # Fig. 8, Table 5: RRT* on cubicles against the LP resolution RES, the
     # robot inflated so that motions checked at RES stay collision free.
     # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent. One robot in
@@ -224,26 +264,27 @@ def rrt_star_cubicles_res(mode):
     # sweep four doublings up to 1%.
     n = 10000 if mode == "quick" else 25000
     res = [0.00125, 0.0025, 0.005, 0.01]
-    return [({"res": r, "N": n}, plan("rrt_star", CUBICLES + "robots=1", n, "--res", r, "--inflate"),
+    scene = scenes.one_robot(CUBICLES + "robots=1")
+    return [({"res": r, "N": n}, plan("rrt_star", scene, n, "--res", r, "--inflate"),
              f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
 
 
-def lbt_rrt_polygons_ompl(mode):
+def lbt_rrt_polygons_ompl(mode, scenes):
     # Fig. 7 on the paper's stack: OMPL's LBTRRT (K-NN, its only scheme).
     return [(point, argv + list(OMPL_STACK) + ["--connect", "knn"],
              log.replace("lbt_rrt_polygons", "lbt_rrt_polygons_ompl"), "ompl_LBTRRT", est)
-            for point, argv, log, _, est in lbt_rrt_polygons(mode)]
+            for point, argv, log, _, est in lbt_rrt_polygons(mode, scenes)]
 
 
-def rrt_star_cubicles_res_ompl(mode):
+def rrt_star_cubicles_res_ompl(mode, scenes):
     # Fig. 8 on the paper's stack: OMPL's RRTstar (R-NN) and its motion
     # validator at RES, the same inflated robot.
     return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"],
              log.replace("rrt_star_cubicles_res", "rrt_star_cubicles_res_ompl"), "ompl_RRTstar", est)
-            for point, argv, log, _, est in rrt_star_cubicles_res(mode)]
+            for point, argv, log, _, est in rrt_star_cubicles_res(mode, scenes)]
 
 
-def lazy_sprm_star_cost(mode):
+def lazy_sprm_star_cost(mode, scenes):
     # Fig. 9b: Lazy-sPRM*'s solution cost against time, R-NN with and without
     # the Sec. 5.3 heuristic and K-NN, on cubicles at OMPL.app's scale (the
     # paper's scene; bounded by the whole floor, as OMPL.app's robot is by its
@@ -251,17 +292,17 @@ def lazy_sprm_star_cost(mode):
     # heuristic's projected radius exceeds r_n at these n.
     ns = [250, 500, 1000, 2000, 4000, 8000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
     out = []
-    for scenario in ("cubicles:robots=1,scale=25", "random_polygons:robots=2,polygons=20"):
+    for scenario in (scenes.one_robot("cubicles:robots=1,scale=25"), "random_polygons:robots=2,polygons=20"):
         for connect in ("rnn", "rnn-heuristic", "knn"):
             for n in ns:
-                out.append(({"scenario": scenario, "connect": connect, "n": n},
+                out.append(({"scenario": scene_label(scenario), "connect": connect, "n": n},
                             plan("lazy_sprm_star", scenario, n, "--connect", connect, *PAPER_BATCH),
-                            f"lazy_sprm_star_cost {scenario} n={n}", f"nncd_lazy_sprm_star_{connect}",
+                            f"lazy_sprm_star_cost {scene_label(scenario)} n={n}", f"nncd_lazy_sprm_star_{connect}",
                             n / 4000 * 2))
     return out
 
 
-def nn_backends(mode):
+def nn_backends(mode, scenes):
     # Beyond the paper: the whole planner's time and chi against the NN
     # structure, the paper's closing claim that a better NN structure pays.
     quick = mode == "quick"
@@ -313,14 +354,15 @@ def tiny(points):
     return out
 
 
-def enumerate_jobs(mode, seeds=None, only=None):
+def enumerate_jobs(mode, seeds=None, only=None, omplapp=None):
     """Every job of the study, in index order (deterministic)."""
+    scenes = Scenes(omplapp)
     jobs = []
     for exp in EXPERIMENTS:
         if only and exp.name not in only:
             continue
         count = seeds if seeds is not None else exp.seeds.get(mode, 2)
-        points = tiny(exp.build("quick")) if mode == "tiny" else exp.build(mode)
+        points = tiny(exp.build("quick", scenes)) if mode == "tiny" else exp.build(mode, scenes)
         for point, argv, log_experiment, log_planner, est in points:
             for seed in range(1, count + 1):
                 jobs.append(Job(exp.name, point, seed, argv + ["--seed", str(seed)], log_experiment, log_planner,
@@ -539,6 +581,9 @@ def main(argv=None):
                     help="run every job again (default: keep the finished jobs that an interrupted run of the same "
                          "command, binary and shard left in the output file)")
     ap.add_argument("--list", action="store_true", help="print the jobs (index, id, argv) and exit")
+    ap.add_argument("--omplapp", default=os.environ.get("NNCD_OMPLAPP") or None,
+                    help="OMPL.app's resources/ folder: the single-robot experiments run on its 3D/cubicles.cfg "
+                         "(default: $NNCD_OMPLAPP; without it, nncd's own scenes)")
     args = ap.parse_args(argv)
 
     names = [e.name for e in EXPERIMENTS]
@@ -553,7 +598,7 @@ def main(argv=None):
     if args.jobs < 1:
         ap.error("--jobs: expected a positive integer")
     mode = "full" if args.full else "tiny" if args.tiny else "quick"
-    jobs = enumerate_jobs(mode, args.seeds, only)
+    jobs = enumerate_jobs(mode, args.seeds, only, args.omplapp)
     index, count = args.shard
     mine = [j for j in jobs if j.index % count == index]
 
@@ -574,6 +619,8 @@ def main(argv=None):
               "manifest": manifest(jobs), "jobs_total": len(jobs), "shard": {"index": index, "count": count},
               "jobs_parallel": args.jobs, "experiments": only or names, "machine": machine_info(),
               "build": build_info(args.nncd), "started": datetime.datetime.now().astimezone().isoformat()}
+    if args.omplapp:
+        header["omplapp"] = os.path.abspath(args.omplapp)
     if only:
         header["mode"] += ",only=" + ",".join(only)
     kept, note = ([], None) if args.fresh else resume_records(path, header, {j.index for j in mine})
