@@ -13,6 +13,9 @@
 //   nncd merge --out FILE [--ompl-log DIR] [--allow-partial] SHARD...
 //   nncd list [--json]      every registered component (the names above)
 //
+// --problem FILE.cfg also takes --copies L [--copies-seed K] (the file's
+// robot in L sections of its world, scenario/sectioned_copies.hpp).
+//
 // Exit codes: 0 success, 2 bad arguments or input (one line on `err` that
 // names the argument and what was expected), 1 an internal failure.
 

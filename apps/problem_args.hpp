@@ -1,8 +1,10 @@
 #pragma once
 // The options every command that works on a problem shares:
-// (--problem FILE.cfg | --scenario SPEC), exactly one; and the checker it is
-// checked with (--checker, --checker-option).
+// (--problem FILE.cfg [--copies L [--copies-seed K]] | --scenario SPEC),
+// exactly one; and the checker it is checked with (--checker,
+// --checker-option).
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -18,8 +20,10 @@ namespace nncd::cli {
 
 struct ProblemArgs {
   std::string problem, scenario;
+  int copies = 0;  // --copies L: the file's robot in L sections (scenario/sectioned_copies.hpp); 0: as it is
+  std::uint64_t copies_seed = 1;
 
-  /// Adds --problem and --scenario to `cmd`.
+  /// Adds --problem, --scenario, --copies and --copies-seed to `cmd`.
   void add_to(CLI::App& cmd);
   /// The problem the options name; InputError unless exactly one is given.
   Problem load() const;

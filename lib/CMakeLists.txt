@@ -60,7 +60,7 @@ nncd_target_defaults(nncd_io)
 
 # nncd::scenario: the procedural scenarios and OMPL.app problems, as Problems.
 add_library(nncd_scenario STATIC
-  src/scenario/problem.cpp src/scenario/scenario_spec.cpp src/scenario/omplapp_problem.cpp
+  src/scenario/problem.cpp src/scenario/scenario_spec.cpp src/scenario/omplapp_problem.cpp src/scenario/sectioned_copies.cpp
   src/scenario/hypercube.cpp src/scenario/grid3d.cpp src/scenario/random_polygons.cpp src/scenario/cubicles.cpp)
 target_link_libraries(nncd_scenario PUBLIC nncd_collision nncd_io nncd_local)
 nncd_target_defaults(nncd_scenario)

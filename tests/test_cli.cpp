@@ -313,6 +313,28 @@ TEST(CliCollide, BadInputExitsTwoNamingWhatIsWrong) {
   }
 }
 
+// --copies L: the file's robot in L sections (scenario/sectioned_copies.hpp),
+// for every command that loads a problem; refused with a scenario.
+TEST(CliScene, CopiesPutTheFilesRobotInSections) {
+  const std::string cfg = std::string(NNCD_DATA_DIR) + "/problems/wall_hole.cfg";
+  const CliResult r = run({"scene", "--problem", cfg, "--copies", "3", "--copies-seed", "4"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto json = nlohmann::json::parse(r.out);
+  EXPECT_EQ(json["robots"], 3);
+  EXPECT_EQ(json["space"], "SE3^3");
+  EXPECT_EQ(json["robot_bounds"].size(), 3u);
+  EXPECT_EQ(json["name"], cfg + "#copies=3,seed=4");
+  const CliResult plan = run({"plan", "--planner", "rrt_star", "--problem", cfg, "--copies", "2", "--n", "300"});
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  EXPECT_EQ(nlohmann::json::parse(plan.out)["dimension"], 12);
+  const CliResult bad = run({"scene", "--scenario", "cubicles", "--copies", "2"});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--copies applies to --problem FILE.cfg"), std::string::npos) << bad.err;
+  const CliResult many = run({"scene", "--problem", cfg, "--copies", "99"});
+  EXPECT_EQ(many.code, 2);
+  EXPECT_NE(many.err.find("--copies: copies=99 is out of range; accepted: 1..16"), std::string::npos) << many.err;
+}
+
 TEST(CliScene, ExportsAnObjWithMFacesAndSummarises) {
   const std::string out = ::testing::TempDir() + "grid3d.obj";
   const CliResult r = run({"scene", "--scenario", "grid3d:cells=3", "--out", out});

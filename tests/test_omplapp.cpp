@@ -21,6 +21,7 @@
 #include "nncd/io/omplapp_cfg.hpp"
 #include "nncd/scenario/omplapp_problem.hpp"
 #include "nncd/scenario/scenario.hpp"
+#include "nncd/scenario/sectioned_copies.hpp"
 #include "peers/omplapp_fcl.hpp"
 
 namespace nncd {
@@ -300,8 +301,8 @@ TEST_F(OmplAppProblem, TheStudysOmplAppFixtureIsTheCubiclesScenario) {
   EXPECT_EQ(file.triangle_count(), scenario.triangle_count());
   EXPECT_EQ(file.lower, scenario.lower);
   EXPECT_EQ(file.upper, scenario.upper);
-  const Vec3 offset = Vec3(file.start[0], file.start[1], file.start[2]) -
-                      Vec3(scenario.start[0], scenario.start[1], scenario.start[2]);
+  const Vec3 offset =
+      Vec3(file.start[0], file.start[1], file.start[2]) - Vec3(scenario.start[0], scenario.start[1], scenario.start[2]);
   const auto moved = [&](const std::vector<double>& q) {
     const Eigen::Quaterniond r(q[6], q[3], q[4], q[5]);
     const Vec3 t = Vec3(q[0], q[1], q[2]) + r * offset;
@@ -334,6 +335,77 @@ TEST_F(OmplAppProblem, TheStudysOmplAppFixtureIsTheCubiclesScenario) {
   }
   EXPECT_GT(valid, 40);
   EXPECT_LT(valid, static_cast<int>(poses.size()) - 40);
+}
+
+// --copies: l copies of a file's robot, each in its own section of its box
+// (the grid tiles it), starts and goals free for the whole problem (robots
+// and world) and far apart, the same for the same seed.
+TEST_F(OmplAppProblem, SectionedCopiesTileTheBoxWithFreeStartsAndGoals) {
+  for (const std::string& cfg : {std::string(NNCD_TEST_DATA_DIR) + "/omplapp/3D/cubicles.cfg",
+                                 kProblems + "wall_hole.cfg", kProblems + "maze_planar.cfg"}) {
+    SCOPED_TRACE(cfg);
+    const Problem one = load_omplapp_problem(cfg);
+    const std::size_t axes = one.lower.size();
+    for (const int l : {1, 2, 3, 6}) {
+      SCOPED_TRACE(l);
+      const Problem p = sectioned_copies(one, {l, 7});
+      ASSERT_TRUE(p.scene);
+      ASSERT_EQ(p.scene->robot_count(), l);
+      ASSERT_EQ(p.robot_bounds.size(), static_cast<std::size_t>(l));
+      EXPECT_EQ(p.space(), l == 1 ? one.space() : one.space() + "^" + std::to_string(l));
+      double volume = 0.0, box = 1.0;
+      for (std::size_t k = 0; k < axes; ++k) box *= one.upper[k] - one.lower[k];
+      for (int i = 0; i < l; ++i) {
+        const Problem::Box& b = p.robot_bounds[static_cast<std::size_t>(i)];
+        double v = 1.0;
+        for (std::size_t k = 0; k < axes; ++k) {
+          EXPECT_GE(b.lower[k], one.lower[k]);
+          EXPECT_LE(b.upper[k], one.upper[k]);
+          v *= b.upper[k] - b.lower[k];
+          const std::size_t at = static_cast<std::size_t>(i * p.scene->pose_size()) + k;
+          EXPECT_GE(p.start[at], b.lower[k]);
+          EXPECT_LE(p.start[at], b.upper[k]);
+          EXPECT_GE(p.goal[at], b.lower[k]);
+          EXPECT_LE(p.goal[at], b.upper[k]);
+        }
+        volume += v;
+        for (int j = 0; j < i; ++j) {
+          const Problem::Box& o = p.robot_bounds[static_cast<std::size_t>(j)];
+          bool apart = false;
+          for (std::size_t k = 0; k < axes; ++k) apart = apart || b.lower[k] >= o.upper[k] || o.lower[k] >= b.upper[k];
+          EXPECT_TRUE(apart) << i << " " << j;
+        }
+      }
+      EXPECT_NEAR(volume, box, 1e-9 * box);
+      const auto checker = p.make_checker();
+      EXPECT_TRUE(checker->valid(p.start.data()));
+      EXPECT_TRUE(checker->valid(p.goal.data()));
+      if (l == 1) {
+        EXPECT_EQ(p.start, one.start);
+        EXPECT_EQ(p.goal, one.goal);
+      } else {
+        EXPECT_EQ(sectioned_copies(one, {l, 7}).start, p.start);
+        EXPECT_NE(sectioned_copies(one, {l, 8}).start, p.start);
+      }
+    }
+  }
+  const Problem one = load_omplapp_problem(kProblems + "wall_hole.cfg");
+  EXPECT_THROW(sectioned_copies(one, {0, 1}), InputError);
+  EXPECT_THROW(sectioned_copies(one, {SectionedCopies::kMaxCopies + 1, 1}), InputError);
+  EXPECT_THROW(sectioned_copies(make_scenario("cubicles:robots=2"), {2, 1}), InputError);
+  // Sections narrower than the robot: a 2-unit cube in a 3-unit box, cut in four.
+  Problem small = one;
+  small.lower = {0, 0, 0};
+  small.upper = {3, 3, 3};
+  small.scene->bounds = Eigen::AlignedBox3d(Vec3::Zero(), Vec3(3, 3, 3));
+  small.scene->robots[0] = Geometry();
+  small.scene->robots[0].add_box(Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  try {
+    sectioned_copies(small, {4, 1});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("narrower than the robot"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(OmplAppProblem, WallHole) {

@@ -191,10 +191,12 @@ def main():
     on_cfg = [j for j in with_dir if "--problem" in j.argv]
     check({j.experiment for j in on_cfg} == {"rrt_star_cubicles_d", "rrt_star_cubicles_res",
                                              "rrt_star_cubicles_res_ompl", "lazy_sprm_star_cost"},
-          "--omplapp: Fig. 8, Fig. 9b and Figs. 4-5 at l = 1 plan on OMPL.app's cubicles.cfg")
+          "--omplapp: Fig. 8, Fig. 9b and Figs. 4-5 (furnished) plan on OMPL.app's cubicles.cfg")
     check(all(j.argv[j.argv.index("--problem") + 1] == cfg and "--scenario" not in j.argv for j in on_cfg) and
-          all(j.point["robots"] == 1 for j in on_cfg if "robots" in j.point),
-          "--omplapp: those jobs name the file and only one-robot points move to it")
+          all(("--copies" in j.argv) == (j.point["robots"] > 1) and
+              ("--copies" not in j.argv or j.argv[j.argv.index("--copies") + 1] == str(j.point["robots"]))
+              for j in on_cfg if "robots" in j.point),
+          "--omplapp: those jobs name the file, with l copies of its robot where l > 1")
     check(len(with_dir) == len(without) and not any("--problem" in j.argv for j in without) and
           [j.argv for j in with_dir if "--problem" not in j.argv] ==
           [j.argv for j in without if j.id in {k.id for k in with_dir if "--problem" not in k.argv}],
@@ -204,7 +206,8 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "omplapp")
-        run(PY, STUDY, "--tiny", "--only", "rrt_star_cubicles_res,lazy_sprm_star_cost", "--omplapp", fixture,
+        run(PY, STUDY, "--tiny", "--only", "rrt_star_cubicles_d,rrt_star_cubicles_res,lazy_sprm_star_cost",
+            "--omplapp", fixture,
             "--nncd", nncd, "--jobs", "2", "--out", out)
         head, jobs = read_runs(os.path.join(out, "runs.jsonl"))
         scenes = {r["result"]["scenario"] for r in jobs.values() if "result" in r}

@@ -10,9 +10,10 @@ with the same index; its sha256 (the "manifest") ties shards together.
                  [--out DIR] [--nncd PATH] [--fresh] [--list] [--omplapp DIR]
 
 --omplapp DIR (or $NNCD_OMPLAPP): an OMPL.app resources/ folder. The
-single-robot experiments (Fig. 8, Fig. 9b's cubicles and the l = 1 point of
-Figs. 4-5 on the furnished scene) then run on DIR/3D/cubicles.cfg and its
-meshes; the others stay on nncd's scenes. The job list, and so the manifest,
+single-robot experiments (Fig. 8, Fig. 9b's cubicles) then run on
+DIR/3D/cubicles.cfg and its meshes, and Figs. 4-5 on the furnished scene on
+l copies of its robot in sections of its world (`nncd plan --copies l`); the
+others stay on nncd's scenes. The job list, and so the manifest,
 is then a function of DIR's path too: shards must name the same one.
 
 writes DIR/runs.jsonl (or DIR/runs.shard-<i>-of-<N>.jsonl), JSON Lines:
@@ -104,17 +105,27 @@ class Scenes:
         """OMPL.app's cubicles.cfg in place of a one-robot cubicles scenario, when given."""
         return PROBLEM_PREFIX + self.cfg if self.cfg else scenario
 
+    def robots(self, scenario, robots):
+        """OMPL.app's cubicles.cfg with `robots` copies of its robot, each in its own section of its world
+        (`nncd plan --copies`), in place of a cubicles scenario with that many robots, when given."""
+        if not self.cfg:
+            return scenario
+        return PROBLEM_PREFIX + self.cfg + (f"{COPIES}{robots}" if robots > 1 else "")
 
-# A scene that is an OMPL.app problem file: "--problem PATH" in the argv.
-PROBLEM_PREFIX = "problem:"
+
+# A scene that is an OMPL.app problem file: "--problem PATH [--copies L]" in the argv.
+PROBLEM_PREFIX, COPIES = "problem:", "?copies="
 
 
 def scene_args(scene):
-    return ["--problem", scene[len(PROBLEM_PREFIX):]] if scene.startswith(PROBLEM_PREFIX) else ["--scenario", scene]
+    if not scene.startswith(PROBLEM_PREFIX):
+        return ["--scenario", scene]
+    path, _, copies = scene[len(PROBLEM_PREFIX):].partition(COPIES)
+    return ["--problem", path] + (["--copies", copies] if copies else [])
 
 
 def scene_label(scene):
-    """How a point names its scene: the scenario spec, or omplapp:<file>."""
+    """How a point names its scene: the scenario spec, or omplapp:<file>[?copies=L]."""
     return "omplapp:" + os.path.basename(scene) if scene.startswith(PROBLEM_PREFIX) else scene
 
 
@@ -155,19 +166,20 @@ def mplb_grid3d(mode, scenes):
              n / 2300) for n in ns]
 
 
-def rrt_star_against_d(name, scene, omplapp_l1=False):
+def rrt_star_against_d(name, scene, on_omplapp=False):
     """Fig. 4, Fig. 5, Table 3: RRT* on a cubicles scene, l = 1..6 robots
     (d = 6 l; the paper's l = 2..6, l = 1 as a reference where the tree
-    grows), for several N (Fig. 5 and Table 3 at the largest); l = 1 on
-    OMPL.app's cubicles.cfg when the user has it and omplapp_l1."""
+    grows), for several N (Fig. 5 and Table 3 at the largest); on OMPL.app's
+    cubicles.cfg, with l copies of its robot in sections of its world, when
+    the user has it and on_omplapp."""
     def build(mode, scenes):
         iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
         out = []
         for robots in range(1, 7):
             for n in iterations:
                 scenario = f"{scene}robots={robots}"
-                if robots == 1 and omplapp_l1:
-                    scenario = scenes.one_robot(scenario)
+                if on_omplapp:
+                    scenario = scenes.robots(scenario, robots)
                 out.append(({"robots": robots, "d": 6 * robots, "N": n}, plan("rrt_star", scenario, n),
                             f"{name} {scene_label(scenario)} N={n}", "nncd_rrt_star", n / 2.5e4))
         return out
@@ -184,7 +196,7 @@ def rrt_star_against_d(name, scene, omplapp_l1=False):
 # rooms (furniture=0: walls and doorways only) are closer to OMPL.app's; the
 # study runs both.
 CUBICLES = "cubicles:scale=25,sections=1,"
-rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES, omplapp_l1=True)
+rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES, on_omplapp=True)
 rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
 
 
