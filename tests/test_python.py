@@ -126,6 +126,12 @@ def test_plan_equals_the_cli():
     assert got["solved"] and strip(got) == strip(want)
 
 
+def test_plan_on_the_ompl_stack():
+    got = nncd.plan("rrt_star", scenario="hypercube:d=2,mu=0.25", n=800, seed=2, stack="ompl")
+    assert got["stack"] == "ompl" and got["ompl_planner"] == "RRTstar" and got["solved"]
+    assert got["counts"]["nn"] == 800
+
+
 def test_read_runs(tmp_path):
     path = tmp_path / "runs.jsonl"
     path.write_text('{"nncd_study": 1, "mode": "tiny"}\n{"job": {"index": 0}}\n{"job": {"index": 1}}\n{"job": {"ind')

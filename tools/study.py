@@ -274,11 +274,13 @@ def rrt_star_cubicles_res(mode, scenes):
     # robot of radius ~21 that starts 2.5 units from a desk. Inflated for
     # RES = 2% (a 3.9-unit margin) it no longer fits at its start, so we
     # sweep four doublings up to 1%.
-    n = 10000 if mode == "quick" else 25000
+    # Quick: N = 5,000 (its tree grows in the robot's section, and at RES =
+    # 0.125% one run checks ~10^6 states); the paper's 25K in full.
+    n = 5000 if mode == "quick" else 25000
     res = [0.00125, 0.0025, 0.005, 0.01]
     scene = scenes.one_robot(CUBICLES + "robots=1")
     return [({"res": r, "N": n}, plan("rrt_star", scene, n, "--res", r, "--inflate"),
-             f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 1.5) for r in res]
+             f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 15) for r in res]
 
 
 def lbt_rrt_polygons_ompl(mode, scenes):
