@@ -345,6 +345,7 @@ TEST(Power, EachCopySamplesAndMeasuresItsOwnBox) {
   EXPECT_TRUE(east_seen_beyond_west);
   EXPECT_THROW(Power<Euclidean<2>>(std::vector<Euclidean<2>>{}), std::invalid_argument);
   EXPECT_THROW(Power<RealVector>({RealVector(2), RealVector(3)}), std::invalid_argument);
+  EXPECT_THROW(Power<SE2>({make_se2(1.0, 0.5), make_se2(2.0, 0.5)}), std::invalid_argument);  // another metric
 }
 
 TEST(Dispatch, PicksTheTypedSpace) {
