@@ -3,13 +3,25 @@ find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 # One test binary per area, discovered by ctest.
+# nncd_test(name sources... [ENVIRONMENT VAR=value...]): a gtest binary, its
+# tests discovered; ENVIRONMENT is set for each of them.
 function(nncd_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "ENVIRONMENT")
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   nncd_target_defaults(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_ENVIRONMENT)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# The tests that run OMPL's LazyPRMstar: full allocation stacks, so that
+# ci/lsan.supp can name OMPL 1.5.2's LazyPRM leak (ASAN_OPTIONS is read by
+# asan builds only).
+set(NNCD_FULL_STACKS "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0")
 
 nncd_test(test_space test_space.cpp test_spec.cpp)
 target_link_libraries(test_space PRIVATE nncd::space)
@@ -17,7 +29,7 @@ target_link_libraries(test_space PRIVATE nncd::space)
 nncd_test(test_volume test_volume.cpp test_radius.cpp)
 target_link_libraries(test_volume PRIVATE nncd::volume)
 
-nncd_test(test_cli test_cli.cpp test_registry.cpp test_merge.cpp)
+nncd_test(test_cli test_cli.cpp test_registry.cpp test_merge.cpp ENVIRONMENT ${NNCD_FULL_STACKS})
 target_link_libraries(test_cli PRIVATE nncd_cli nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

@@ -25,7 +25,9 @@ struct Section {
 
 // The grid over the box's two longest translation axes (`axes` of them: 2 or 3).
 std::vector<Section> sections(const Problem& one, int copies, int axes) {
-  const auto side = [&](int k) { return one.upper[static_cast<std::size_t>(k)] - one.lower[static_cast<std::size_t>(k)]; };
+  const auto side = [&](int k) {
+    return one.upper[static_cast<std::size_t>(k)] - one.lower[static_cast<std::size_t>(k)];
+  };
   // The longest axis, then the longest of the others (the first on ties).
   int a = 0;
   for (int k = 1; k < axes; ++k)
