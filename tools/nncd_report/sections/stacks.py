@@ -138,7 +138,7 @@ def section_stacks(study, figures):
             "other is explained by the counts and the cost per call below."]
     summary = []
     for pair in PAIRS:
-        ompl_exp, nncd_exp, figure = pair[0], pair[1], pair[2]
+        ompl_exp, figure = pair[0], pair[2]
         if not study.of(ompl_exp):
             body.append(f"### {figure} on both stacks\n\nThis runs file has no job of experiment `{ompl_exp}`.")
             continue
