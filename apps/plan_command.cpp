@@ -91,6 +91,18 @@ struct PlanArgs {
   std::uint64_t seed = 1;
 };
 
+// The checker's options from --checker-option and --inflate (the margin
+// that makes the LP at `spacing` safe); both together are an error.
+CheckerOptions planned_checker_options(const PlanArgs& args, const Problem& problem, const std::string& checker,
+                                       const MotionSpacing& spacing) {
+  ComponentOptions given = ComponentOptions::parse(args.checker_options, "--checker-option");
+  if (args.inflate) {
+    if (given.has("margin")) throw InputError("give --inflate or --checker-option margin=..., not both");
+    given.set("margin", problem_inflation_margin(problem, spacing));
+  }
+  return resolve_checker_options(checker, given, "--checker-option");
+}
+
 // The OMPL stack's run (plan_ompl_stack.hpp): what it cannot take is an
 // error naming the option, before the problem is loaded.
 int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
@@ -121,15 +133,8 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   check_ompl_stack_request(request);
   const Problem problem = args.problem.load();
   request.checker_name = chosen_checker(problem, args.checker);
-  ComponentOptions given_checker_options = ComponentOptions::parse(args.checker_options, "--checker-option");
-  if (args.inflate) {
-    if (given_checker_options.has("margin"))
-      throw InputError("give --inflate or --checker-option margin=..., not both");
-    given_checker_options.set("margin",
-                              problem_inflation_margin(problem, MotionSpacing::resolution(request.resolution)));
-  }
   const CheckerOptions checker_options =
-      resolve_checker_options(request.checker_name, given_checker_options, "--checker-option");
+      planned_checker_options(args, problem, request.checker_name, MotionSpacing::resolution(request.resolution));
   request.margin = checker_options.margin;
   std::shared_ptr<Checker> checker = problem.make_checker(request.checker_name, checker_options);
   out << plan_on_ompl_stack(problem, std::move(checker), request).dump() << '\n';
@@ -183,14 +188,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     throw InputError(std::string(args.step ? "--step" : "--res") + ": expected a positive spacing, got " +
                      format_number(options.spacing.value));
   const std::string checker_name = chosen_checker(problem, args.checker);
-  ComponentOptions given_checker_options = ComponentOptions::parse(args.checker_options, "--checker-option");
-  if (args.inflate) {
-    if (given_checker_options.has("margin"))
-      throw InputError("give --inflate or --checker-option margin=..., not both");
-    given_checker_options.set("margin", problem_inflation_margin(problem, options.spacing));
-  }
-  const CheckerOptions checker_options =
-      resolve_checker_options(checker_name, given_checker_options, "--checker-option");
+  const CheckerOptions checker_options = planned_checker_options(args, problem, checker_name, options.spacing);
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);

@@ -50,18 +50,16 @@ void seed_ompl(std::uint64_t seed) {
   ompl::msg::setLogLevel(level);
 }
 
+OmplStackSettings settings_of(const OmplStackRequest& request) {
+  return {request.n, request.k_nearest, request.range, request.nncd_backend};
+}
+
 }  // namespace
 
 bool have_ompl_stack() { return true; }
 
 void check_ompl_stack_request(const OmplStackRequest& request) {
-  const OmplStackPlanner& entry = ompl_stack_planner(request.planner);
-  if (!request.k_nearest && !entry.r_nn)
-    throw InputError("--stack ompl: OMPL's " + std::string(entry.ompl_name) + " connects by K-NN only (--connect knn)");
-  if (!request.nncd_backend.empty() && entry.ompl_name == "FMT")
-    throw InputError(
-        "--stack ompl: OMPL's FMT has no setNearestNeighbors; it runs on OMPL's own structure "
-        "(leave out --nn)");
+  check_ompl_stack_settings(ompl_stack_planner(request.planner), settings_of(request));
 }
 
 nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_ptr<Checker> checker,
@@ -82,8 +80,7 @@ nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_pt
   objective->setCostThreshold(ob::Cost(0.0));
   pdef->setOptimizationObjective(objective);
 
-  const OmplStackSettings settings{request.n, request.k_nearest, request.range, request.nncd_backend};
-  const ob::PlannerPtr planner = make_ompl_stack_planner(entry, pdef, settings);
+  const ob::PlannerPtr planner = make_ompl_stack_planner(entry, pdef, settings_of(request));
 
   nlohmann::ordered_json json;
   OmplProfiler profiler(*planner);
@@ -92,21 +89,16 @@ nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_pt
     ptc = ob::plannerOrTerminationCondition(ptc, ob::timedPlannerTerminationCondition(request.time_limit_s));
   const ob::PlannerStatus status = profiler.solve(ptc);
 
-  // Solved: a path from the start that ends in the goal (PRM reports an
-  // exact path as approximate when the objective is not satisfied).
   bool solved = false;
   double cost = 0.0;
   std::vector<std::vector<double> > path;
-  if (pdef->hasSolution()) {
-    const auto* p = dynamic_cast<const og::PathGeometric*>(pdef->getSolutionPath().get());
-    if (p != nullptr && p->getStateCount() > 0 && pdef->getGoal()->isSatisfied(p->getState(p->getStateCount() - 1))) {
-      solved = true;
-      cost = p->length();
-      for (std::size_t i = 0; i < p->getStateCount(); ++i) {
-        std::vector<double> x(static_cast<std::size_t>(problem.state_size()));
-        copy_from_ompl(*si->getStateSpace(), p->getState(static_cast<unsigned>(i)), problem.state_size(), x.data());
-        path.push_back(std::move(x));
-      }
+  if (const og::PathGeometric* p = ompl_exact_solution(*pdef)) {
+    solved = true;
+    cost = p->length();
+    for (std::size_t i = 0; i < p->getStateCount(); ++i) {
+      std::vector<double> x(static_cast<std::size_t>(problem.state_size()));
+      copy_from_ompl(*si->getStateSpace(), p->getState(static_cast<unsigned>(i)), problem.state_size(), x.data());
+      path.push_back(std::move(x));
     }
   }
   json["planner"] = request.planner;

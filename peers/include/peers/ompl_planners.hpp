@@ -151,15 +151,12 @@ inline ompl::base::ScopedState<> ompl_state(const ompl::base::StateSpacePtr& spa
   return s;
 }
 
-/// Solved: a path from the start that ends in the goal (PRM reports an
-/// exact path as approximate when the objective is not satisfied).
+/// Solved: an exact solution (ompl_exact_solution).
 inline void read_solution(const ompl::base::ProblemDefinition& pdef, RunOutcome& out) {
-  if (!pdef.hasSolution()) return;
-  const auto* path = dynamic_cast<const ompl::geometric::PathGeometric*>(pdef.getSolutionPath().get());
-  if (path == nullptr || path->getStateCount() == 0) return;
-  if (!pdef.getGoal()->isSatisfied(path->getState(path->getStateCount() - 1))) return;
-  out.solved = true;
-  out.cost = path->length();
+  if (const auto* path = ompl_exact_solution(pdef)) {
+    out.solved = true;
+    out.cost = path->length();
+  }
 }
 
 }  // namespace detail

@@ -102,27 +102,32 @@ inline const OmplStackPlanner& ompl_stack_planner(std::string_view name) {
   throw InputError("--stack ompl: " + std::string(name) + " has no OMPL 1.5 planner; OMPL has " + names);
 }
 
+/// InputError when `entry` cannot run `settings`: R-NN on a K-NN-only
+/// planner, an nncd NN structure for FMT (no setNearestNeighbors).
+inline void check_ompl_stack_settings(const OmplStackPlanner& entry, const OmplStackSettings& settings) {
+  if (!settings.k_nearest && !entry.r_nn)
+    throw InputError("--stack ompl: OMPL's " + std::string(entry.ompl_name) + " connects by K-NN only (--connect knn)");
+  if (!settings.nncd_backend.empty() && entry.ompl_name == "FMT")
+    throw InputError(
+        "--stack ompl: OMPL's FMT has no setNearestNeighbors; it runs on OMPL's own structure "
+        "(leave out --nn)");
+}
+
 /// The planner on `pdef`, configured by `settings` (K-NN or R-NN, range,
-/// NN structure). Throws InputError for R-NN on a planner without it.
+/// NN structure); InputError as check_ompl_stack_settings() says.
 inline ompl::base::PlannerPtr make_ompl_stack_planner(const OmplStackPlanner& entry,
                                                       const ompl::base::ProblemDefinitionPtr& pdef,
                                                       const OmplStackSettings& settings) {
   namespace og = ompl::geometric;
-  if (!settings.k_nearest && !entry.r_nn)
-    throw InputError("--stack ompl: OMPL's " + std::string(entry.ompl_name) + " connects by K-NN only (--connect knn)");
+  check_ompl_stack_settings(entry, settings);
   const ompl::base::SpaceInformationPtr si = pdef->getSpaceInformation();
   const auto finish = [&](auto planner) -> ompl::base::PlannerPtr {
     planner->setProblemDefinition(pdef);
     if constexpr (requires { planner->setRange(1.0); })
       if (settings.range > 0.0) planner->setRange(settings.range);
-    if (!settings.nncd_backend.empty()) {
-      if constexpr (std::is_same_v<std::decay_t<decltype(*planner)>, OmplFmt>)
-        throw InputError(
-            "--stack ompl: OMPL's FMT has no setNearestNeighbors; it runs on OMPL's own structure "
-            "(leave out --nn)");
-      else
-        use_nncd_nearest_neighbors(*planner, settings.nncd_backend);
-    }
+    if constexpr (!std::is_same_v<std::decay_t<decltype(*planner)>, OmplFmt>)  // FMT: refused above
+      if (!settings.nncd_backend.empty()) use_nncd_nearest_neighbors(*planner, settings.nncd_backend);
+
     return planner;
   };
   if (entry.ompl_name == "PRMstar") return finish(std::make_shared<og::PRMstar>(si));
@@ -138,6 +143,16 @@ inline ompl::base::PlannerPtr make_ompl_stack_planner(const OmplStackPlanner& en
   planner->setNearestK(settings.k_nearest);
   planner->setExtendedFMT(false);  // 1.5.2's default keeps sampling until it solves: n would mean nothing
   return finish(planner);
+}
+
+/// The solution path when it is exact: a path that ends in the goal (PRM
+/// reports an exact path as approximate when the objective is not met);
+/// nullptr otherwise.
+inline const ompl::geometric::PathGeometric* ompl_exact_solution(const ompl::base::ProblemDefinition& pdef) {
+  if (!pdef.hasSolution()) return nullptr;
+  const auto* path = dynamic_cast<const ompl::geometric::PathGeometric*>(pdef.getSolutionPath().get());
+  if (path == nullptr || path->getStateCount() == 0) return nullptr;
+  return pdef.getGoal()->isSatisfied(path->getState(path->getStateCount() - 1)) ? path : nullptr;
 }
 
 /// The condition that ends the planner's run at its budget of n (FMT ends
