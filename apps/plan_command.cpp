@@ -81,7 +81,7 @@ struct LpWithProgress {
 struct PlanArgs {
   ProblemArgs problem;
   std::string planner, connect = connections().default_entry().info.name, nn = default_nn_backend(), checker,
-                       new_state_check, neighborhoods, stack = "nncd";
+                       new_state_check, neighborhoods, stack = "nncd", inflation;
   std::vector<std::string> nn_options, checker_options;
   long long n = 1000;
   std::optional<long long> iterations;
@@ -91,15 +91,29 @@ struct PlanArgs {
   std::uint64_t seed = 1;
 };
 
-// The checker's options from --checker-option and --inflate (the margin
-// that makes the LP at `spacing` safe); both together are an error.
+// How --inflate inflates (local/motion_sweep.hpp, scenario/problem_inflation.hpp):
+// "motion" (nncd's default: each motion's checked states by what the robots
+// sweep on it), "uniform" (one margin for every motion at the spacing, the
+// only one OMPL's motion validator can take) or "none" without --inflate.
+std::string inflation_mode(const PlanArgs& args) {
+  if (!args.inflate) {
+    if (!args.inflation.empty()) throw InputError("--inflation applies with --inflate");
+    return "none";
+  }
+  if (args.inflation.empty()) return args.stack == "ompl" ? "uniform" : "motion";
+  if (args.inflation != "motion" && args.inflation != "uniform")
+    throw InputError("--inflation: '" + args.inflation +
+                     "' is not a mode; expected motion (per motion, from what it sweeps) or uniform (one margin)");
+  return args.inflation;
+}
+
+// The checker's options from --checker-option and --inflate (the uniform
+// margin that makes the LP at `spacing` safe); both together are an error.
 CheckerOptions planned_checker_options(const PlanArgs& args, const Problem& problem, const std::string& checker,
                                        const MotionSpacing& spacing) {
   ComponentOptions given = ComponentOptions::parse(args.checker_options, "--checker-option");
-  if (args.inflate) {
-    if (given.has("margin")) throw InputError("give --inflate or --checker-option margin=..., not both");
-    given.set("margin", problem_inflation_margin(problem, spacing));
-  }
+  if (args.inflate && given.has("margin")) throw InputError("give --inflate or --checker-option margin=..., not both");
+  if (inflation_mode(args) == "uniform") given.set("margin", problem_inflation_margin(problem, spacing));
   return resolve_checker_options(checker, given, "--checker-option");
 }
 
@@ -110,6 +124,8 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   if (args.step) refuse("OMPL's motion validator divides motions at a resolution: give --res, not --step");
   if (args.eta_given) refuse("--eta is nncd's Eq. 1 factor; OMPL's planners use their own constants");
   if (!args.new_state_check.empty()) refuse("OMPL's motion validator checks the new state in the motion (in-motion)");
+  if (inflation_mode(args) == "motion")
+    refuse("OMPL's motion validator checks every state at one margin: give --inflation uniform");
   if (!args.neighborhoods.empty()) refuse("OMPL's roadmap planners query one neighbourhood per vertex");
   if (!args.nn_options.empty()) refuse("--nn-option is not passed to OMPL's adapter; name the backend with --nn");
   if (args.connect_given && args.connect != "knn" && args.connect != "rnn")
@@ -137,7 +153,9 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
       planned_checker_options(args, problem, request.checker_name, MotionSpacing::resolution(request.resolution));
   request.margin = checker_options.margin;
   std::shared_ptr<Checker> checker = problem.make_checker(request.checker_name, checker_options);
-  out << plan_on_ompl_stack(problem, std::move(checker), request).dump() << '\n';
+  nlohmann::ordered_json json = plan_on_ompl_stack(problem, std::move(checker), request);
+  json["inflation"] = inflation_mode(args);
+  out << json.dump() << '\n';
   return 0;
 }
 
@@ -190,6 +208,14 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const std::string checker_name = chosen_checker(problem, args.checker);
   const CheckerOptions checker_options = planned_checker_options(args, problem, checker_name, options.spacing);
   const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
+  const std::string inflation = inflation_mode(args);
+  std::optional<MotionSweep> sweep;
+  if (inflation == "motion") {
+    if (!checker->takes_robot_margins())
+      throw InputError("--inflate: the " + checker_name +
+                       " checker takes no per-motion margins; give --inflation uniform or another --checker");
+    sweep = problem_motion_sweep(problem);
+  }
   // The queries the planner will ask, checked before any work.
   const NnBackendEntry& backend = nn_backends().at(args.nn);
   // What the planner will do with auto (planner/options.hpp), checked and recorded.
@@ -222,7 +248,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     std::vector<double> probes(256 * static_cast<std::size_t>(space.state_size()));
     for (std::size_t i = 0; i < 256; ++i) space.sample(probe_rng, probes.data() + i * space.state_size());
     TimedChecker cd(*checker, profiler, probes);
-    TimedMotionValidator lp(space, cd, options.spacing, profiler);
+    TimedMotionValidator lp(space, cd, options.spacing, profiler, sweep ? &*sweep : nullptr);
     auto time_graph = [&](auto&& body) { profiler.time(Primitive::kGraph, body); };
     Progress progress(profiler);
     CdWithProgress<TimedChecker> cd_progress{cd, progress};
@@ -253,6 +279,8 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;
     json["margin"] = checker_options.margin;
+    json["inflation"] = inflation;
+    if (sweep) json["sweep_margin_max"] = lp.stats().largest_margin;
     json["stack"] = "nncd";
     write_profile(profiler.profile(), json);
     if (result.radius > 0.0) json["radius"] = result.radius;
@@ -307,6 +335,10 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
   cmd->add_option("--seed", args->seed, "random seed (default 1)");
   cmd->add_flag("--inflate", args->inflate,
                 "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");
+  cmd->add_option("--inflation", args->inflation,
+                  "how --inflate inflates: motion (default; each checked state of a motion by what the robots sweep "
+                  "on that motion) or uniform (one margin for every motion at the spacing; the OMPL stack's default "
+                  "and only mode)");
   cmd->add_option("--stack", args->stack,
                   "nncd (default: nncd's planners) or ompl (OMPL 1.5's planner of the same algorithm, its motion "
                   "validator and NN structure, the checker underneath: the paper's stack; --n as "

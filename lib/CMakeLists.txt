@@ -48,7 +48,7 @@ target_link_libraries(nncd_collision PUBLIC nncd_space Eigen3::Eigen PRIVATE fcl
 nncd_target_defaults(nncd_collision)
 
 # nncd::local: the discrete local planner and the inflation it needs.
-add_library(nncd_local STATIC src/local/inflation.cpp)
+add_library(nncd_local STATIC src/local/inflation.cpp src/local/motion_sweep.cpp)
 target_link_libraries(nncd_local PUBLIC nncd_collision nncd_space)
 nncd_target_defaults(nncd_local)
 

@@ -80,6 +80,9 @@ target_link_libraries(test_fcl_checker PRIVATE nncd::collision nncd_peers)
 nncd_test(test_local test_local.cpp)
 target_link_libraries(test_local PRIVATE nncd::local)
 
+nncd_test(test_motion_sweep test_motion_sweep.cpp)
+target_link_libraries(test_motion_sweep PRIVATE nncd::local)
+
 nncd_test(test_collision test_collision.cpp alloc_counter.cpp)
 target_link_libraries(test_collision PRIVATE nncd::collision)
 

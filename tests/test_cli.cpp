@@ -561,6 +561,12 @@ TEST(CliPlan, BadArgumentsExitTwo) {
        default_nn_backend() + ": option min_tree_size=0"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--inflate", "--checker-option", "margin=0.1"},
        "give --inflate or --checker-option margin=..., not both"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--inflation", "motion"},
+       "--inflation applies with --inflate"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--inflate", "--inflation", "swept"},
+       "--inflation: 'swept' is not a mode; expected motion"},
+      {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "box", "--inflate"},
+       "--inflate: the box checker takes no per-motion margins; give --inflation uniform"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "box", "--checker-option", "bv=OBB"},
        "--checker-option: box: unknown option 'bv' (expected one of: margin)"},
   };
@@ -772,13 +778,13 @@ TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
   EXPECT_NE(bad.err.find(b + ":3"), std::string::npos) << bad.err;
 }
 
-// --inflate: the margin is linear in --res (resolution_inflation_margin), so
-// it doubles with it, and the path found with it is valid for the real robot
-// checked finely.
+// --inflate --inflation uniform: the margin is linear in --res
+// (resolution_inflation_margin), so it doubles with it, and the path found
+// with it is valid for the real robot checked finely.
 TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   const auto plan = [](const std::string& res, const std::string& n) {
     const CliResult r = run({"plan", "--planner", "lazy_sprm_star", "--scenario", "cubicles:robots=1", "--n", n,
-                             "--res", res, "--inflate"});
+                             "--res", res, "--inflate", "--inflation", "uniform"});
     EXPECT_EQ(r.code, 0) << r.err;
     return nlohmann::json::parse(r.out);
   };
@@ -802,6 +808,47 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   PlannerOptions options;
   options.spacing = MotionSpacing::resolution(0.002);
   testing_planners::expect_valid_path(make_scenario("cubicles:robots=1"), options, result);
+}
+
+// --inflate (per motion, the default): the checker keeps its own margin,
+// each motion's checked states get what the robot sweeps on it; the path
+// is valid for the real robot checked twenty times finer; and at a RES
+// where one uniform margin leaves RRT*'s tree stuck near the start, the
+// per-motion margins let it grow. The OMPL stack takes the uniform one only.
+TEST(CliPlan, InflatePerMotionKeepsThePathValidWhereOneMarginStalls) {
+  const auto plan = [](const std::vector<std::string>& extra) {
+    std::vector<std::string> argv = {
+        "plan", "--planner", "rrt_star", "--scenario", "cubicles:robots=1,scale=25,sections=1",
+        "--n",  "3000",      "--res",    "0.04"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    const CliResult r = run(argv);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto motion = plan({"--inflate"}), uniform = plan({"--inflate", "--inflation", "uniform"});
+  EXPECT_EQ(motion["inflation"], "motion");
+  EXPECT_EQ(motion["margin"], 0.0);
+  EXPECT_GT(motion["sweep_margin_max"].get<double>(), 0.0);
+  EXPECT_EQ(uniform["inflation"], "uniform");
+  EXPECT_GT(uniform["margin"].get<double>(), 0.0);
+  EXPECT_EQ(uniform.count("sweep_margin_max"), 0u);
+  EXPECT_GT(motion["vertices"].get<int>(), 2 * uniform["vertices"].get<int>());
+  ASSERT_TRUE(motion["solved"].get<bool>());
+  PlannerResult result;
+  result.solved = true;
+  result.cost = motion["cost"].get<double>();
+  result.path = motion["path"].get<std::vector<std::vector<double>>>();
+  PlannerOptions options;
+  options.spacing = MotionSpacing::resolution(0.002);
+  testing_planners::expect_valid_path(make_scenario("cubicles:robots=1,scale=25,sections=1"), options, result);
+  EXPECT_EQ(plan({})["inflation"], "none");
+
+  const CliResult refused = run({"plan", "--stack", "ompl", "--planner", "rrt_star", "--scenario", "grid3d",
+                                 "--inflate", "--inflation", "motion"});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--stack ompl: OMPL's motion validator checks every state at one margin"),
+            std::string::npos)
+      << refused.err;
 }
 
 // --stack ompl: OMPL's planner of each algorithm, profiled into the same

@@ -269,18 +269,19 @@ def lbt_rrt_polygons(mode, scenes):
 def rrt_star_cubicles_res(mode, scenes):
     # Fig. 8, Table 5: RRT* on cubicles against the LP resolution RES, the
     # robot inflated so that motions checked at RES stay collision free.
-    # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent. One robot in
-    # its section at OMPL.app's scale: a section ~330 units across for a
-    # robot of radius ~21 that starts 2.5 units from a desk. Inflated for
-    # RES = 2% (a 3.9-unit margin) it no longer fits at its start, so we
-    # sweep four doublings up to 1%.
-    # Quick: N = 5,000 (its tree grows in the robot's section, and at RES =
-    # 0.125% one run checks ~10^6 states); the paper's 25K in full.
+    # The paper sweeps RES = 1%, 2%, 4% of OMPL.app's extent; we add two
+    # finer doublings. One robot in its section at OMPL.app's scale (a
+    # section ~330 units across, a robot of radius ~21). Each checked state
+    # is inflated by what the robot sweeps on its own motion
+    # (local/motion_sweep.hpp): one margin for every motion at the spacing's
+    # worst case (--inflation uniform, 7.9 units at 4%) leaves the tree at a
+    # hundred vertices there, unsolved.
+    # Quick: N = 5,000; the paper's 25K in full.
     n = 5000 if mode == "quick" else 25000
-    res = [0.00125, 0.0025, 0.005, 0.01]
+    res = [0.0025, 0.005, 0.01, 0.02, 0.04]
     scene = scenes.one_robot(CUBICLES + "robots=1")
     return [({"res": r, "N": n}, plan("rrt_star", scene, n, "--res", r, "--inflate"),
-             f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 15) for r in res]
+             f"rrt_star_cubicles_res res={r} N={n}", "nncd_rrt_star", n / 1e4 * 15 * 0.0025 / r) for r in res]
 
 
 def lbt_rrt_polygons_ompl(mode, scenes):

@@ -125,6 +125,7 @@ struct CcdChecker::Impl {
     std::vector<Hull> hulls;   // views into `points`
     std::vector<Aabb> boxes;   // world AABB of each part, grown by the margin
     Aabb bounds;
+    double margin = 0.0;  // this robot's (set_robot_margins), in every hull too
   };
 
   Scene frame;  // pose kind, bounds, robot count (no geometry)
@@ -149,7 +150,7 @@ struct CcdChecker::Impl {
     for (std::size_t k = 0; k < p.hulls.size(); ++k) {
       Hull& hull = p.hulls[k];
       hull.centre = pose * robot.centres[k];
-      p.boxes[k] = aabb_of(hull.points, hull.count, margin);
+      p.boxes[k] = aabb_of(hull.points, hull.count, p.margin);
       if (k == 0)
         p.bounds = p.boxes[k];
       else
@@ -218,6 +219,7 @@ CcdChecker::CcdChecker(const Scene& scene, CcdAlgorithm algorithm, const Checker
     }
     // Scratch: sized here, never again, so the hulls' pointers stay valid.
     Impl::Placed& p = m.placed[r];
+    p.margin = options.margin;
     p.points.resize(robot.points.size());
     p.boxes.resize(robot.centres.size());
     for (std::size_t k = 0; k < robot.centres.size(); ++k) {
@@ -254,6 +256,14 @@ std::string CcdChecker::name() const { return impl_->algorithm == CcdAlgorithm::
 int CcdChecker::state_size() const { return impl_->frame.state_size(); }
 
 CcdAlgorithm CcdChecker::algorithm() const { return impl_->algorithm; }
+
+void CcdChecker::set_robot_margins(const double* margins) {
+  for (std::size_t r = 0; r < impl_->placed.size(); ++r) {
+    Impl::Placed& p = impl_->placed[r];
+    p.margin = margins ? margins[r] : impl_->margin;
+    for (Hull& hull : p.hulls) hull.margin = p.margin;
+  }
+}
 
 bool CcdChecker::valid(const double* state) {
   Impl& m = *impl_;

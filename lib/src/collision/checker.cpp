@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <stdexcept>
 #include <utility>
 
 #include "nncd/core/error.hpp"
@@ -66,6 +67,10 @@ std::vector<std::string> clearance_field_mode_names() {
   std::vector<std::string> out;
   for (const auto& [mode, name] : kFieldModeNames) out.emplace_back(name);
   return out;
+}
+
+void Checker::set_robot_margins(const double*) {
+  throw std::logic_error(name() + " checker: no per-robot margins (takes_robot_margins() is false)");
 }
 
 }  // namespace nncd

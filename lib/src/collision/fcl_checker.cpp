@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include <fcl/fcl.h>
@@ -110,6 +111,8 @@ struct OrientedNodes<fcl::AABBd> {
 struct FclChecker::Impl {
   virtual ~Impl() = default;
   virtual bool valid(const double* state, CheckStats& stats) = 0;
+  virtual bool takes_margins() const = 0;
+  virtual void set_margins(const double* margins) = 0;
   int state_size = 0;
   double setup_seconds = 0.0;
   double field_seconds = 0.0;  // building the clearance field, wherever it happened
@@ -158,6 +161,7 @@ class FclImpl final : public FclChecker::Impl {
     }
     poses_.resize(scene.robots.size());
     gates_.resize(scene.robots.size());
+    margins_.assign(scene.robots.size(), margin_);
 
     if (options.clearance_field != ClearanceFieldMode::kOff && world_) {
       plan_field(scene, reach, options.field_cells);
@@ -170,6 +174,17 @@ class FclImpl final : public FclChecker::Impl {
 
   bool field_built() const override { return use_field_; }
 
+  bool takes_margins() const override { return !std::is_void_v<DistanceNode>; }
+
+  // Per-robot margins for the calls that follow. The field was planned for
+  // the construction margin: a larger one only clears less by the field
+  // (its bounds stay lower bounds), never a wrong answer.
+  void set_margins(const double* margins) override {
+    if (!takes_margins())
+      throw std::logic_error("fcl checker: per-robot margins need distance queries (OBBRSS, RSS or kIOS)");
+    for (std::size_t r = 0; r < margins_.size(); ++r) margins_[r] = margins ? margins[r] : margin_;
+  }
+
   bool valid(const double* state, CheckStats& stats) override {
     return detail::check_in_order(
         frame_, state, stats, [&](int r) { poses_[r] = frame_.robot_pose(state, r); },
@@ -177,7 +192,7 @@ class FclImpl final : public FclChecker::Impl {
         [&](int i, int j) {
           if (trees_apart(i, j)) return false;
           ++stats.narrow_phase;
-          return counted_contact(i, j, 2.0 * margin_, stats);
+          return counted_contact(i, j, margins_[i] + margins_[j], stats);
         });
   }
 
@@ -194,7 +209,7 @@ class FclImpl final : public FclChecker::Impl {
         // What the traversal would have cost here, for the gate only: it
         // gives the field's answer (both are exact) and counts nowhere else.
         detail::TraversalCounts counts;
-        in_contact(r, -1, margin_, counts);
+        in_contact(r, -1, margins_[r], counts);
         gates_[r].measured(counts.sphere_rejects, counts.box_tests, counts.triangle_tests);
       }
     }
@@ -208,7 +223,7 @@ class FclImpl final : public FclChecker::Impl {
     }
     ++stats.narrow_phase;
     detail::TraversalCounts counts;
-    const bool touch = in_contact(r, -1, margin_, counts);
+    const bool touch = in_contact(r, -1, margins_[r], counts);
     add_counts(counts, stats);
     paid_traversal(counts);
     return touch;
@@ -281,11 +296,12 @@ class FclImpl final : public FclChecker::Impl {
   //    surface then crosses the world's.
   Verdict against_field(int r, std::uint64_t& lookups) const {
     const Eigen::Isometry3d& pose = poses_[r];
+    const double margin = margins_[r];
     // One lookup clears a robot far from everything.
     const SphereNode& root = trees_[r].root();
     ++lookups;
-    if (field_->lower_bound(pose * root.centre) > root.radius + margin_) return Verdict::kFree;
-    if (parts_[r].empty()) return clear_by_tree(trees_[r], pose, lookups);
+    if (field_->lower_bound(pose * root.centre) > root.radius + margin) return Verdict::kFree;
+    if (parts_[r].empty()) return clear_by_tree(trees_[r], pose, margin, lookups);
     // Then the vertices: a handful of lookups proves most contacts.
     std::array<std::pair<bool, bool>, 64> sides{};  // (inside, outside) per part, for the first 64 parts
     for (std::size_t p = 0; p < parts_[r].size(); ++p) {
@@ -318,7 +334,7 @@ class FclImpl final : public FclChecker::Impl {
           outside = outside || side == ClearanceField::Side::kOutside;
           if (inside && outside) return Verdict::kContact;
         }
-        if (bound > node.radius + margin_) continue;
+        if (bound > node.radius + margin) continue;
         if (node.child_count == 0) return Verdict::kUnknown;
         for (std::uint32_t c = 0; c < node.child_count; ++c) stack[top++] = node.first_child + c;
       }
@@ -328,14 +344,15 @@ class FclImpl final : public FclChecker::Impl {
 
   // Free when every leaf-or-cleared sphere of `tree` clears the field;
   // unknown at the first leaf that does not.
-  Verdict clear_by_tree(const SphereTree& tree, const Eigen::Isometry3d& pose, std::uint64_t& lookups) const {
+  Verdict clear_by_tree(const SphereTree& tree, const Eigen::Isometry3d& pose, double margin,
+                        std::uint64_t& lookups) const {
     std::array<std::uint32_t, 8 * kSphereTreeDepth + 2> stack;
     std::size_t top = 0;
     stack[top++] = 0;
     while (top > 0) {
       const SphereNode& node = tree.node(stack[--top]);
       ++lookups;
-      if (field_->lower_bound(pose * node.centre) > node.radius + margin_) continue;
+      if (field_->lower_bound(pose * node.centre) > node.radius + margin) continue;
       if (node.child_count == 0) return Verdict::kUnknown;
       for (std::uint32_t c = 0; c < node.child_count; ++c) stack[top++] = node.first_child + c;
     }
@@ -388,7 +405,7 @@ class FclImpl final : public FclChecker::Impl {
   // until every pair of overlapping spheres is resolved, or give up).
   bool trees_apart(int i, int j) {
     const SphereTree &a = trees_[i], &b = trees_[j];
-    const double gap = 2.0 * margin_;
+    const double gap = margins_[i] + margins_[j];
     std::array<std::pair<std::uint32_t, std::uint32_t>, 256> stack;
     std::size_t top = 0;
     stack[top++] = {0, 0};
@@ -512,7 +529,8 @@ class FclImpl final : public FclChecker::Impl {
   std::optional<FieldPlan> field_plan_;
   double traversals_cost_ = 0.0;          // world traversals so far, in FieldGate's weights
   std::vector<detail::FieldGate> gates_;  // per robot: whether its clearance test pays
-  double margin_;
+  double margin_;                         // the construction margin
+  std::vector<double> margins_;           // per robot: the margin of the calls now (set_margins)
   std::vector<Eigen::Isometry3d> poses_;
   fcl::CollisionRequestd request_;
   fcl::CollisionResultd result_;
@@ -549,6 +567,10 @@ FclChecker::~FclChecker() = default;
 int FclChecker::state_size() const { return impl_->state_size; }
 
 bool FclChecker::valid(const double* state) { return impl_->valid(state, stats_); }
+
+bool FclChecker::takes_robot_margins() const { return impl_->takes_margins(); }
+
+void FclChecker::set_robot_margins(const double* margins) { impl_->set_margins(margins); }
 
 double FclChecker::setup_seconds() const { return impl_->setup_seconds; }
 

@@ -15,7 +15,8 @@ HypercubeChecker::HypercubeChecker(const HypercubeWorld& world, const CheckerOpt
                      ", " + std::to_string(world.upper) + "]");
   if (!std::isfinite(options.margin) || options.margin < 0.0)
     throw InputError("hypercube checker: margin must be finite and >= 0, got " + std::to_string(options.margin));
-  margin2_ = options.margin * options.margin;
+  margin_ = options.margin;
+  margin2_ = margin_ * margin_;
 }
 
 }  // namespace nncd

@@ -57,6 +57,9 @@ class CcdChecker final : public Checker {
   std::string name() const override;
   int state_size() const override;
   bool valid(const double* state) override;
+  /// Per-robot margins are exact too: each robot's hulls grow by its own.
+  bool takes_robot_margins() const override { return true; }
+  void set_robot_margins(const double* margins) override;
 
   CcdAlgorithm algorithm() const;
 

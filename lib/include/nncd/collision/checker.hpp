@@ -81,6 +81,17 @@ class Checker {
   /// True when `state` is within bounds and collision free.
   virtual bool valid(const double* state) = 0;
 
+  /// Whether set_robot_margins() works. The local planner sets margins
+  /// motion by motion, from what each robot sweeps between the checked
+  /// states (local/motion_sweep.hpp, docs/DESIGN.md "Local planner").
+  virtual bool takes_robot_margins() const { return false; }
+  /// Margins for the valid() calls that follow, one per robot (>= 0):
+  /// robot i is in collision closer than margins[i] to an obstacle, and
+  /// closer than margins[i] + margins[j] to robot j. Null: every robot back
+  /// at the construction margin (CheckerOptions::margin). Throws
+  /// std::logic_error where takes_robot_margins() is false.
+  virtual void set_robot_margins(const double* margins);
+
   const CheckStats& stats() const { return stats_; }
   void reset_stats() { stats_ = CheckStats{}; }
 

@@ -35,6 +35,9 @@ class FclChecker final : public Checker {
   std::string name() const override { return "fcl"; }
   int state_size() const override;
   bool valid(const double* state) override;
+  /// With a bounding volume FCL has distance queries for (OBBRSS, RSS, kIOS).
+  bool takes_robot_margins() const override;
+  void set_robot_margins(const double* margins) override;
 
   /// Seconds the constructor took: the models, and the clearance field when
   /// it is built at set-up (clearance_field=on).

@@ -64,13 +64,21 @@ class HypercubeChecker final : public Checker {
     return free;
   }
 
+  /// The point robot's margin (one robot).
+  bool takes_robot_margins() const override { return true; }
+  void set_robot_margins(const double* margins) override {
+    const double m = margins ? margins[0] : margin_;
+    margin2_ = m * m;
+  }
+
   const HypercubeWorld& world() const { return world_; }
 
  private:
   HypercubeWorld world_;
   int dimension_;
   double lower_, upper_;
-  double margin2_;  // margin squared
+  double margin_ = 0.0;  // the construction margin
+  double margin2_;       // the margin now, squared
 };
 
 }  // namespace nncd

@@ -16,15 +16,24 @@
 // in a large world (docs/DESIGN.md, "Local planner").
 // Every CD call made here is counted as CD inside LP; the caller may label
 // motions (RRT*'s LP-A on extension, LP-B on rewiring) to count them apart.
+//
+// With a MotionSweep the check is sound for the continuous motion: each
+// checked state gets the margin that covers what the robots sweep around it
+// on this motion (local/motion_sweep.hpp), set on the checker per state, and
+// the checker's own margin is back in place after the motion. The same
+// states are checked in the same order; only their margins differ.
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
+#include "nncd/local/motion_sweep.hpp"
 #include "nncd/space/compound.hpp"
 #include "nncd/space/space.hpp"
 
@@ -50,23 +59,44 @@ struct MotionStats {
   std::array<std::uint64_t, 3> motions{};   // valid_motion() calls, by label
   std::array<std::uint64_t, 3> invalid{};   // ... that answered false
   std::array<std::uint64_t, 3> cd_calls{};  // CD calls inside LP, by label
+  double largest_margin = 0.0;              // the largest sweep margin a check had (0: no sweep)
 
   std::uint64_t total_motions() const { return motions[0] + motions[1] + motions[2]; }
   std::uint64_t total_cd_calls() const { return cd_calls[0] + cd_calls[1] + cd_calls[2]; }
 };
 
+/// A checker that may take per-robot margins (collision/checker.hpp).
+template <class C>
+concept MarginSettable = requires(C& c, const double* m) {
+  { c.takes_robot_margins() } -> std::convertible_to<bool>;
+  c.set_robot_margins(m);
+};
+
 /// C is any checker with bool valid(const double*) (a concrete final
-/// checker type inlines; Checker& works too).
+/// checker type inlines; Checker& works too); a sweep needs one that
+/// takes per-robot margins.
 template <Space S, class C>
 class DiscreteMotionValidator {
  public:
-  DiscreteMotionValidator(const S& space, C& checker, MotionSpacing spacing)
+  /// `sweep` (may be null: no margins) must outlive this object.
+  DiscreteMotionValidator(const S& space, C& checker, MotionSpacing spacing, const MotionSweep* sweep = nullptr)
       : space_(space),
         checker_(checker),
         segment_(spacing.segment_length(space.extent())),
+        sweep_(sweep),
         scratch_(static_cast<std::size_t>(space.state_size())) {
     if (!(segment_ > 0.0) || !std::isfinite(segment_))
       throw std::invalid_argument("DiscreteMotionValidator: the spacing must be a positive length");
+    if (sweep_) {
+      bool takes = false;
+      if constexpr (MarginSettable<C>) takes = checker.takes_robot_margins();
+      if (!takes)
+        throw std::invalid_argument(
+            "DiscreteMotionValidator: the checker takes no per-robot margins, "
+            "which a sweep needs");
+      widths_.resize(static_cast<std::size_t>(sweep_->robot_count()));
+      margins_.resize(widths_.size());
+    }
     std::vector<Atom> atoms = space.atoms();
     if (spacing.mode == MotionSpacing::Mode::kResolution && atoms.size() > 1) {
       for (const Atom& atom : atoms) atom_segments_.push_back(1.0 / (spacing.value * atom.extent()));
@@ -99,7 +129,9 @@ class DiscreteMotionValidator {
     const auto l = static_cast<std::size_t>(label);
     ++stats_.motions[l];
     const int n = segment_count(a, b);
-    bool ok = check(b, l);
+    if (sweep_ && n >= 1) sweep_->segment_sweep(a, b, n, widths_.data());
+    // The sweep's margin factor of each checked state (motion_sweep.hpp).
+    bool ok = check(b, l, n == 1 ? 1.0 : 0.0);
     if (ok && n >= 2) {
       // Breadth-first bisection of [1, n - 1]; the queue is reused, so it
       // allocates only when a motion longer than any before it arrives.
@@ -109,7 +141,7 @@ class DiscreteMotionValidator {
         const auto [lo, hi] = queue_[head];
         const int mid = (lo + hi) / 2;
         space_.interpolate(a, b, static_cast<double>(mid) / n, scratch_.data());
-        if (!check(scratch_.data(), l)) {
+        if (!check(scratch_.data(), l, mid == 1 || mid == n - 1 ? 1.0 : 0.5)) {
           ok = false;
           break;
         }
@@ -118,6 +150,7 @@ class DiscreteMotionValidator {
       }
     }
     if (!ok) ++stats_.invalid[l];
+    if (factor_ != 0.0) set_factor(0.0);
     return ok;
   }
 
@@ -125,14 +158,36 @@ class DiscreteMotionValidator {
   void reset_stats() { stats_ = MotionStats{}; }
 
  private:
-  bool check(const double* state, std::size_t label) {
+  // `factor` x each robot's sweep per segment is the state's margin; 0: the
+  // checker's own margin.
+  bool check(const double* state, std::size_t label, double factor) {
     ++stats_.cd_calls[label];
+    if (sweep_ && factor != factor_) set_factor(factor);
     return checker_.valid(state);
+  }
+
+  void set_factor(double factor) {
+    factor_ = factor;
+    if constexpr (MarginSettable<C>) {
+      if (factor == 0.0) {
+        checker_.set_robot_margins(nullptr);
+        return;
+      }
+      for (std::size_t i = 0; i < widths_.size(); ++i) {
+        margins_[i] = factor * widths_[i];
+        stats_.largest_margin = std::max(stats_.largest_margin, margins_[i]);
+      }
+      checker_.set_robot_margins(margins_.data());
+    }
   }
 
   const S& space_;
   C& checker_;
   double segment_;
+  const MotionSweep* sweep_;
+  std::vector<double> widths_;          // per robot: what it sweeps per segment of this motion
+  std::vector<double> margins_;         // per robot: the margin set on the checker
+  double factor_ = 0.0;                 // the margins' factor now (0: the checker's own)
   std::optional<CompoundSpace> atoms_;  // the space atom by atom, under a resolution with several atoms
   std::vector<double> atom_segments_;   // per atom: 1 / (f x its extent)
   std::vector<double> scratch_;

@@ -23,7 +23,8 @@
 //    not on the order: the tight loop sees warm caches and trained branch
 //    predictors, so c is a lower-side estimate for cache-bound checkers.
 //    The timing passes are not in total_seconds (stop() runs finish() after
-//    taking the total) and not in stats().
+//    taking the total) and not in stats(). They run at the wrapped checker's
+//    own margin: per-motion margins (set_robot_margins) are not replayed.
 //
 //  * Auto (default): the constructor probes the per-call cost on the
 //    caller's probe states (a few hundred; batch-timed, 5 passes) and picks
@@ -99,6 +100,9 @@ class TimedChecker final : public Checker {
     stats_.invalid += !ok;
     return ok;
   }
+
+  bool takes_robot_margins() const override { return inner_.takes_robot_margins(); }
+  void set_robot_margins(const double* margins) override { inner_.set_robot_margins(margins); }
 
   /// Whether valid() is inside an LP call (set by TimedMotionValidator).
   bool in_lp() const { return in_lp_; }

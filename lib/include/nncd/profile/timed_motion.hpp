@@ -56,8 +56,10 @@ bool time_motion(Profiler& profiler, Cd& cd, F&& motion) {
 template <Space S, class C = TimedChecker>
 class TimedMotionValidator {
  public:
-  TimedMotionValidator(const S& space, C& checker, MotionSpacing spacing, Profiler& profiler)
-      : checker_(checker), lp_(space, checker, spacing), profiler_(profiler) {}
+  /// `sweep`: as DiscreteMotionValidator's (may be null).
+  TimedMotionValidator(const S& space, C& checker, MotionSpacing spacing, Profiler& profiler,
+                       const MotionSweep* sweep = nullptr)
+      : checker_(checker), lp_(space, checker, spacing, sweep), profiler_(profiler) {}
 
   double segment_length() const { return lp_.segment_length(); }
   int segment_count(const double* a, const double* b) const { return lp_.segment_count(a, b); }

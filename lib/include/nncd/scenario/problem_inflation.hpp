@@ -1,6 +1,7 @@
 #pragma once
 // The inflation that makes a Problem's discrete local planner safe (paper
-// Sec. 4.4, used by its Fig. 8). Under a resolution, where the LP divides
+// Sec. 4.4, used by its Fig. 8): per motion, from what it sweeps
+// (problem_motion_sweep), or one margin for every motion. Under a resolution, where the LP divides
 // each atom of the space at its own resolution (as OMPL), the margin of
 // resolution_inflation_margin(); under a STEP, L * STEP / 2 with L the
 // largest displacement of a robot point per unit of C-space distance in the
@@ -13,6 +14,7 @@
 #include "nncd/core/error.hpp"
 #include "nncd/local/discrete_motion.hpp"
 #include "nncd/local/inflation.hpp"
+#include "nncd/local/motion_sweep.hpp"
 #include "nncd/scenario/problem_space.hpp"
 
 namespace nncd {
@@ -39,6 +41,15 @@ inline double problem_inflation_margin(const Problem& problem, const MotionSpaci
     }
     return inflation_margin(l, spacing.segment_length(space.extent()));
   });
+}
+
+/// What the problem's robots sweep along a motion (local/motion_sweep.hpp),
+/// for the per-motion margins of the local planner: the scene's rigid
+/// robots, or the hypercube's point robot.
+inline MotionSweep problem_motion_sweep(const Problem& problem) {
+  if (problem.scene) return MotionSweep::of_scene(*problem.scene);
+  if (problem.hypercube) return MotionSweep::of_point(problem.hypercube->dimension);
+  throw InputError("problem '" + problem.name + "' has no geometry to inflate");
 }
 
 }  // namespace nncd
