@@ -92,19 +92,26 @@ struct PlanArgs {
 };
 
 // How --inflate inflates (local/motion_sweep.hpp, scenario/problem_inflation.hpp):
-// "motion" (nncd's default: each motion's checked states by what the robots
-// sweep on it), "uniform" (one margin for every motion at the spacing, the
-// only one OMPL's motion validator can take) or "none" without --inflate.
+// "motion" (the default: each motion's checked states by what the robots
+// sweep on it, on both stacks), "uniform" (one margin for every motion at
+// the spacing) or "none" without --inflate.
 std::string inflation_mode(const PlanArgs& args) {
   if (!args.inflate) {
     if (!args.inflation.empty()) throw InputError("--inflation applies with --inflate");
     return "none";
   }
-  if (args.inflation.empty()) return args.stack == "ompl" ? "uniform" : "motion";
+  if (args.inflation.empty()) return "motion";
   if (args.inflation != "motion" && args.inflation != "uniform")
     throw InputError("--inflation: '" + args.inflation +
                      "' is not a mode; expected motion (per motion, from what it sweeps) or uniform (one margin)");
   return args.inflation;
+}
+
+// Per-motion margins need a checker that takes them (collision/checker.hpp).
+void require_robot_margins(const Checker& checker) {
+  if (!checker.takes_robot_margins())
+    throw InputError("--inflate: the " + checker.name() +
+                     " checker takes no per-motion margins; give --inflation uniform or another --checker");
 }
 
 // The checker's options from --checker-option and --inflate (the uniform
@@ -124,8 +131,6 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   if (args.step) refuse("OMPL's motion validator divides motions at a resolution: give --res, not --step");
   if (args.eta_given) refuse("--eta is nncd's Eq. 1 factor; OMPL's planners use their own constants");
   if (!args.new_state_check.empty()) refuse("OMPL's motion validator checks the new state in the motion (in-motion)");
-  if (inflation_mode(args) == "motion")
-    refuse("OMPL's motion validator checks every state at one margin: give --inflation uniform");
   if (!args.neighborhoods.empty()) refuse("OMPL's roadmap planners query one neighbourhood per vertex");
   if (!args.nn_options.empty()) refuse("--nn-option is not passed to OMPL's adapter; name the backend with --nn");
   if (args.connect_given && args.connect != "knn" && args.connect != "rnn")
@@ -152,7 +157,9 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   const CheckerOptions checker_options =
       planned_checker_options(args, problem, request.checker_name, MotionSpacing::resolution(request.resolution));
   request.margin = checker_options.margin;
+  request.per_motion_margins = inflation_mode(args) == "motion";
   std::shared_ptr<Checker> checker = problem.make_checker(request.checker_name, checker_options);
+  if (request.per_motion_margins) require_robot_margins(*checker);
   nlohmann::ordered_json json = plan_on_ompl_stack(problem, std::move(checker), request);
   json["inflation"] = inflation_mode(args);
   out << json.dump() << '\n';
@@ -211,9 +218,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
   const std::string inflation = inflation_mode(args);
   std::optional<MotionSweep> sweep;
   if (inflation == "motion") {
-    if (!checker->takes_robot_margins())
-      throw InputError("--inflate: the " + checker_name +
-                       " checker takes no per-motion margins; give --inflation uniform or another --checker");
+    require_robot_margins(*checker);
     sweep = problem_motion_sweep(problem);
   }
   // The queries the planner will ask, checked before any work.
@@ -337,8 +342,7 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
                 "inflate the robots so that every motion the LP checks at --res/--step is safe (paper Sec. 4.4)");
   cmd->add_option("--inflation", args->inflation,
                   "how --inflate inflates: motion (default; each checked state of a motion by what the robots sweep "
-                  "on that motion) or uniform (one margin for every motion at the spacing; the OMPL stack's default "
-                  "and only mode)");
+                  "on that motion) or uniform (one margin for every motion at the spacing)");
   cmd->add_option("--stack", args->stack,
                   "nncd (default: nncd's planners) or ompl (OMPL 1.5's planner of the same algorithm, its motion "
                   "validator and NN structure, the checker underneath: the paper's stack; --n as "

@@ -71,7 +71,9 @@ nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_pt
   seed_ompl(request.seed);
 
   auto si = std::make_shared<ob::SpaceInformation>(make_ompl_problem_space(problem));
-  use_nncd_collision_checker(si, problem, std::move(checker));
+  use_nncd_collision_checker(si, problem, std::move(checker), request.per_motion_margins);
+  // Ours, before the profiler decorates it: the margins it used.
+  const auto motion_validator = std::dynamic_pointer_cast<OmplSceneMotionValidator>(si->getMotionValidator());
   si->setStateValidityCheckingResolution(request.resolution);
   si->setup();
   const ob::ProblemDefinitionPtr pdef = make_ompl_problem_definition(si, problem);
@@ -119,6 +121,7 @@ nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_pt
   json["checker"] = request.checker_name;
   json["vertices"] = profiler.nn_size();
   json["margin"] = request.margin;
+  if (request.per_motion_margins && motion_validator) json["sweep_margin_max"] = motion_validator->largest_margin();
   json["stack"] = "ompl";
   write_profile(profiler.profile(), json);
   return json;

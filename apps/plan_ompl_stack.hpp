@@ -26,6 +26,7 @@ struct OmplStackRequest {
   std::uint64_t seed = 1;
   std::string checker_name;
   double margin = 0.0;
+  bool per_motion_margins = false;  // --inflate's per-motion margins (ompl/collision_checker.hpp)
 };
 
 /// True when this nncd was built with OMPL.

@@ -814,7 +814,7 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
 // each motion's checked states get what the robot sweeps on it; the path
 // is valid for the real robot checked twenty times finer; and at a RES
 // where one uniform margin leaves RRT*'s tree stuck near the start, the
-// per-motion margins let it grow. The OMPL stack takes the uniform one only.
+// per-motion margins let it grow; on both stacks.
 TEST(CliPlan, InflatePerMotionKeepsThePathValidWhereOneMarginStalls) {
   const auto plan = [](const std::vector<std::string>& extra) {
     std::vector<std::string> argv = {
@@ -843,12 +843,24 @@ TEST(CliPlan, InflatePerMotionKeepsThePathValidWhereOneMarginStalls) {
   testing_planners::expect_valid_path(make_scenario("cubicles:robots=1,scale=25,sections=1"), options, result);
   EXPECT_EQ(plan({})["inflation"], "none");
 
-  const CliResult refused = run({"plan", "--stack", "ompl", "--planner", "rrt_star", "--scenario", "grid3d",
-                                 "--inflate", "--inflation", "motion"});
-  EXPECT_EQ(refused.code, 2);
-  EXPECT_NE(refused.err.find("--stack ompl: OMPL's motion validator checks every state at one margin"),
-            std::string::npos)
-      << refused.err;
+  // The OMPL stack: the same margins in its motion validator, the same order.
+  const auto ompl_motion = plan({"--inflate", "--stack", "ompl", "--connect", "rnn"});
+  EXPECT_EQ(ompl_motion["inflation"], "motion");
+  EXPECT_EQ(ompl_motion["margin"], 0.0);
+  EXPECT_GT(ompl_motion["sweep_margin_max"].get<double>(), 0.0);
+  const auto ompl_uniform = plan({"--inflate", "--inflation", "uniform", "--stack", "ompl", "--connect", "rnn"});
+  EXPECT_EQ(ompl_uniform["margin"], uniform["margin"]);
+  EXPECT_EQ(ompl_uniform.count("sweep_margin_max"), 0u);
+  EXPECT_GT(ompl_motion["vertices"].get<double>(), 1.5 * ompl_uniform["vertices"].get<double>());
+  if (ompl_motion["solved"].get<bool>()) {
+    result.cost = ompl_motion["cost"].get<double>();
+    result.path = ompl_motion["path"].get<std::vector<std::vector<double>>>();
+    testing_planners::expect_valid_path(make_scenario("cubicles:robots=1,scale=25,sections=1"), options, result);
+  }
+  const CliResult box = run({"plan", "--stack", "ompl", "--planner", "rrt_star", "--scenario", "cubicles:robots=1",
+                             "--checker", "box", "--inflate"});
+  EXPECT_EQ(box.code, 2);
+  EXPECT_NE(box.err.find("--inflate: the box checker takes no per-motion margins"), std::string::npos) << box.err;
 }
 
 // --stack ompl: OMPL's planner of each algorithm, profiled into the same
@@ -912,7 +924,8 @@ TEST(CliPlanOmplStack, SameSeedSameRunAndTheChosenNnAndConnection) {
   EXPECT_EQ(a["vertices"], b["vertices"]);
   EXPECT_NE(a["counts"], c["counts"]);
   EXPECT_EQ(a["checker"], "fcl");
-  const auto kd = plan({"--nn", "kd_tree", "--connect", "rnn", "--inflate", "--res", "0.005"});
+  const auto kd =
+      plan({"--nn", "kd_tree", "--connect", "rnn", "--inflate", "--inflation", "uniform", "--res", "0.005"});
   EXPECT_EQ(kd["nn_backend"], "kd_tree");
   EXPECT_EQ(kd["nn_structure"], "kd_tree");
   EXPECT_EQ(kd["connect"], "rnn");

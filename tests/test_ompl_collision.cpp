@@ -421,6 +421,76 @@ TEST(OmplSceneMotionValidator, ChecksTheStatesOfOmplsDiscreteMotionValidatorInIt
   }
 }
 
+// Per-motion margins in nncd's OMPL motion validator: the states of OMPL's
+// DiscreteMotionValidator in its order, both checkMotion forms answering as
+// nncd's own local planner with the same sweep; no motion passed that a
+// check a hundred times finer refuses, where without margins some are; the
+// checker's own margin back after each motion.
+TEST(OmplSceneMotionValidator, PerMotionMarginsAreSoundAndAnswerAsNncdsLocalPlanner) {
+  constexpr double kCoarse = 0.1;
+  for (const std::string& name : {kProblems + "wall_hole.cfg", kScenarios[1]}) {
+    SCOPED_TRACE(name);
+    const nncd::Problem& p = problem(name);
+    const ob::SpaceInformationPtr si = make_si(p), fine_si = make_si(p), plain_si = make_si(p);
+    std::shared_ptr<nncd::Checker> checker = p.make_checker();
+    nncd::use_nncd_collision_checker(si, p, checker, true);
+    nncd::use_nncd_collision_checker(fine_si, p);
+    nncd::use_nncd_collision_checker(plain_si, p);
+    si->setStateValidityCheckingResolution(kCoarse);
+    plain_si->setStateValidityCheckingResolution(kCoarse);
+    fine_si->setStateValidityCheckingResolution(kCoarse / 100);
+    for (const auto& s : {si, fine_si, plain_si}) s->setup();
+    const auto mv = std::dynamic_pointer_cast<nncd::OmplSceneMotionValidator>(si->getMotionValidator());
+    ASSERT_NE(mv, nullptr);
+
+    const nncd::MotionSweep sweep = nncd::problem_motion_sweep(p);
+    nncd::with_problem_space(p, [&](const auto& space) {
+      nncd::DiscreteMotionValidator lp(space, *checker, nncd::MotionSpacing::resolution(kCoarse), &sweep);
+      auto sampler = si->allocStateSampler();
+      ob::State* a = si->allocState();
+      ob::State* towards = si->allocState();
+      ob::State* b = si->allocState();
+      std::pair<ob::State*, double> last{nullptr, 0.0};
+      int passed = 0, missed = 0, differences = 0;
+      for (int i = 0; i < 1500; ++i) {
+        do sampler->sampleUniform(a);
+        while (!si->isValid(a));
+        sampler->sampleUniform(towards);
+        si->getStateSpace()->interpolate(a, towards, 0.2, b);
+        const std::vector<double> va = values_of(*si->getStateSpace(), a), vb = values_of(*si->getStateSpace(), b);
+        const bool got = i % 2 == 0 ? mv->checkMotion(a, b) : mv->checkMotion(a, b, last);
+        differences += got != lp.valid_motion(va.data(), vb.data());
+        const bool truth = fine_si->checkMotion(a, b);
+        missed += plain_si->checkMotion(a, b) && !truth;
+        if (got) {
+          ++passed;
+          ASSERT_TRUE(truth) << "motion " << i;
+        }
+        ASSERT_TRUE(si->isValid(a)) << "the checker's own margin is back";
+      }
+      EXPECT_EQ(differences, 0);
+      EXPECT_GT(passed, 100);
+      EXPECT_GT(missed, 0);
+      EXPECT_GT(mv->largest_margin(), 0.0);
+      si->freeState(a);
+      si->freeState(towards);
+      si->freeState(b);
+    });
+  }
+  // A checker without per-robot margins is refused, naming it.
+  const nncd::Problem& cubicles = problem(kScenarios[0]);
+  const ob::SpaceInformationPtr si = make_si(cubicles);
+  nncd::OmplCollisionOptions box;
+  box.kind = "box";
+  box.per_motion_margins = true;
+  try {
+    nncd::use_nncd_collision_checker(si, cubicles, box);
+    ADD_FAILURE() << "the box checker took per-motion margins";
+  } catch (const nncd::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the box checker takes no per-robot margins"), std::string::npos) << e.what();
+  }
+}
+
 // ---------------------------------------------------------------------------
 // A planner
 

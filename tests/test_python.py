@@ -126,6 +126,14 @@ def test_plan_equals_the_cli():
     assert got["solved"] and strip(got) == strip(want)
 
 
+def test_plan_inflation_modes():
+    args = dict(scenario="hypercube:d=2,mu=0.25", n=300, seed=2, res=0.05, inflate=True)
+    motion = nncd.plan("rrt_star", **args)
+    uniform = nncd.plan("rrt_star", inflation="uniform", **args)
+    assert motion["inflation"] == "motion" and motion["margin"] == 0 and motion["sweep_margin_max"] > 0
+    assert uniform["inflation"] == "uniform" and uniform["margin"] > 0 and "sweep_margin_max" not in uniform
+
+
 def test_plan_on_the_ompl_stack():
     got = nncd.plan("rrt_star", scenario="hypercube:d=2,mu=0.25", n=800, seed=2, stack="ompl")
     assert got["stack"] == "ompl" and got["ompl_planner"] == "RRTstar" and got["solved"]

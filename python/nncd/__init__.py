@@ -116,7 +116,8 @@ def plan(planner, problem=None, scenario=None, **options):
     JSON object `nncd plan` prints) as a dict. Give `problem` (a .cfg file)
     or `scenario` (a spec); the other options are `nncd plan`'s, named with
     '_' for '-': n, iterations, connect, eta, res, step, range, nn, checker,
-    seed, inflate (True), time_limit, new_state_check, neighborhoods, stack
+    seed, inflate (True), inflation ("motion" or "uniform"), time_limit,
+    new_state_check, neighborhoods, stack
     ("ompl": OMPL's planner of the algorithm, the paper's stack), copies and
     copies_seed (with `problem`: its robot in that many sections)."""
     args = ["plan", "--planner", planner]

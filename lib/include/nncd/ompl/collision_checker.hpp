@@ -59,6 +59,7 @@
 // time (OMPL's single-threaded planners; PRM's second thread only searches
 // its graph).
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -77,11 +78,13 @@
 
 #include "nncd/collision/checker.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/local/motion_sweep.hpp"
 #include "nncd/ompl/named_checker.hpp"
 #include "nncd/ompl/problem.hpp"
 #include "nncd/ompl/space.hpp"
 #include "nncd/ompl/state_reader.hpp"
 #include "nncd/scenario/problem.hpp"
+#include "nncd/scenario/problem_inflation.hpp"
 #include "nncd/space/spec.hpp"
 
 namespace nncd {
@@ -90,6 +93,9 @@ namespace nncd {
 struct OmplCollisionOptions {
   std::string kind;        // a checker name (collision/checker_registry.hpp); empty: the problem's default
   CheckerOptions checker;  // margin, bounding volume, clearance field
+  /// Each checked state of a motion inflated by what the robots sweep on it
+  /// (OmplSceneMotionValidator; the checker must take per-robot margins).
+  bool per_motion_margins = false;
 };
 
 /// isValid(state) = the OMPL space's bounds, then an nncd Checker (see the header).
@@ -167,30 +173,51 @@ class OmplSceneValidityChecker final : public ompl::base::StateValidityChecker, 
 /// lastValid.second = (j - 1) / n and lastValid.first (when not null) that
 /// state. One exception, where OMPL divides by zero: s1 == s2 (n = 0) with
 /// s2 invalid gives lastValid.second = 0 (s1), where OMPL's is -inf.
+///
+/// With per-motion margins (a MotionSweep and the validity checker whose
+/// nncd Checker takes them), each checked state gets the margins that
+/// cover what the robots sweep around it on this motion, as nncd's local
+/// planner gives them (local/motion_sweep.hpp): the same states, in the
+/// same order, and the checker's own margin back after each motion.
 class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
  public:
   explicit OmplSceneMotionValidator(const ompl::base::SpaceInformationPtr& si)
       : MotionValidator(si), space_(si->getStateSpace()), test_(space_->allocState()) {}
-  ~OmplSceneMotionValidator() override { space_->freeState(test_); }
+  /// Per-motion margins on `validity`'s checker. Throws InputError when that
+  /// checker takes no per-robot margins, or `sweep` has another robot count.
+  OmplSceneMotionValidator(const ompl::base::SpaceInformationPtr& si,
+                           std::shared_ptr<const OmplSceneValidityChecker> validity, MotionSweep sweep)
+      : OmplSceneMotionValidator(si) {
+    if (!validity->checker().takes_robot_margins())
+      throw InputError("nncd::OmplSceneMotionValidator: the " + validity->checker_name() +
+                       " checker takes no per-robot margins, which per-motion margins need");
+    const auto values = static_cast<std::size_t>(validity->checker().state_size());
+    a_.resize(values), b_.resize(values);
+    widths_.resize(static_cast<std::size_t>(sweep.robot_count()));
+    margins_.resize(widths_.size());
+    validity_ = std::move(validity);
+    sweep_.emplace(std::move(sweep));
+  }
+  ~OmplSceneMotionValidator() override {
+    if (factor_ != 0.0) validity_->checker().set_robot_margins(nullptr);
+    space_->freeState(test_);
+  }
   OmplSceneMotionValidator(const OmplSceneMotionValidator&) = delete;
   OmplSceneMotionValidator& operator=(const OmplSceneMotionValidator&) = delete;
 
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override {
     // s1 is assumed valid.
-    if (!check(s2)) {
-      ++invalid_;
-      return false;
-    }
-    bool ok = true;
     const int n = static_cast<int>(space_->validSegmentCount(s1, s2));
-    if (n >= 2) {
+    begin(s1, s2, n);
+    bool ok = check(s2, n == 1 ? 1.0 : 0.0);
+    if (ok && n >= 2) {
       queue_.clear();  // reused: grows only for a motion longer than any before
       queue_.emplace_back(1, n - 1);
       for (std::size_t head = 0; head < queue_.size(); ++head) {
         const auto [lo, hi] = queue_[head];
         const int mid = (lo + hi) / 2;
         space_->interpolate(s1, s2, static_cast<double>(mid) / static_cast<double>(n), test_);
-        if (!check(test_)) {
+        if (!check(test_, end_factor(mid, n))) {
           ok = false;
           break;
         }
@@ -198,6 +225,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
         if (hi > mid) queue_.emplace_back(mid + 1, hi);
       }
     }
+    finish();
     ++(ok ? valid_ : invalid_);
     return ok;
   }
@@ -206,6 +234,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
                    std::pair<ompl::base::State*, double>& last_valid) const override {
     bool ok = true;
     const int n = static_cast<int>(space_->validSegmentCount(s1, s2));
+    begin(s1, s2, n);
     const auto fail_after = [&](int j) {  // j: the last valid index
       last_valid.second = n > 0 ? static_cast<double>(j) / static_cast<double>(n) : 0.0;
       if (last_valid.first != nullptr) space_->interpolate(s1, s2, last_valid.second, last_valid.first);
@@ -213,22 +242,55 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
     };
     for (int j = 1; j < n; ++j) {
       space_->interpolate(s1, s2, static_cast<double>(j) / static_cast<double>(n), test_);
-      if (!check(test_)) {
+      if (!check(test_, end_factor(j, n))) {
         fail_after(j - 1);
         break;
       }
     }
-    if (ok && !check(s2)) fail_after(n - 1);
+    if (ok && !check(s2, n == 1 ? 1.0 : 0.0)) fail_after(n - 1);
+    finish();
     ++(ok ? valid_ : invalid_);
     return ok;
   }
 
   /// States checked by this validator (each one si->isValid call).
   std::uint64_t checks() const { return checks_; }
+  /// The largest per-motion margin a check had (0 without them).
+  double largest_margin() const { return largest_margin_; }
 
  private:
-  bool check(const ompl::base::State* state) const {
+  // The margin factor of interior state j of n (motion_sweep.hpp): next to
+  // an end it covers the whole segment to it.
+  static double end_factor(int j, int n) { return j == 1 || j == n - 1 ? 1.0 : 0.5; }
+
+  void begin(const ompl::base::State* s1, const ompl::base::State* s2, int n) const {
+    if (!sweep_ || n < 1) return;
+    validity_->to_nncd(s1, a_.data());
+    validity_->to_nncd(s2, b_.data());
+    sweep_->segment_sweep(a_.data(), b_.data(), n, widths_.data());
+  }
+
+  void finish() const {
+    if (factor_ != 0.0) set_factor(0.0);
+  }
+
+  void set_factor(double factor) const {
+    factor_ = factor;
+    Checker& checker = validity_->checker();
+    if (factor == 0.0) {
+      checker.set_robot_margins(nullptr);
+      return;
+    }
+    for (std::size_t i = 0; i < widths_.size(); ++i) {
+      margins_[i] = factor * widths_[i];
+      largest_margin_ = std::max(largest_margin_, margins_[i]);
+    }
+    checker.set_robot_margins(margins_.data());
+  }
+
+  bool check(const ompl::base::State* state, double factor) const {
     ++checks_;
+    if (sweep_ && factor != factor_) set_factor(factor);
     return si_->isValid(state);
   }
 
@@ -236,6 +298,11 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
   ompl::base::State* test_;  // the scratch state
   mutable std::vector<std::pair<int, int>> queue_;
   mutable std::uint64_t checks_ = 0;
+  // Per-motion margins (null / empty without them).
+  std::shared_ptr<const OmplSceneValidityChecker> validity_;
+  std::optional<MotionSweep> sweep_;
+  mutable std::vector<double> a_, b_, widths_, margins_;
+  mutable double factor_ = 0.0, largest_margin_ = 0.0;
 };
 
 /// Installs an OmplSceneValidityChecker (options.kind, FCL by default) and
@@ -247,21 +314,31 @@ inline std::shared_ptr<OmplSceneValidityChecker> use_nncd_collision_checker(cons
                                                                             const Problem& problem,
                                                                             const OmplCollisionOptions& options = {}) {
   auto checker = std::make_shared<OmplSceneValidityChecker>(si, problem, options);
+  auto motion = options.per_motion_margins
+                    ? std::make_shared<OmplSceneMotionValidator>(si, checker, problem_motion_sweep(problem))
+                    : std::make_shared<OmplSceneMotionValidator>(si);
   const bool was_setup = si->isSetup();
   si->setStateValidityChecker(checker);
-  si->setMotionValidator(std::make_shared<OmplSceneMotionValidator>(si));
+  si->setMotionValidator(std::move(motion));
   if (was_setup) si->setup();
   return checker;
 }
 
 /// The same with a checker of the user's, in the problem's state layout.
+/// With `per_motion_margins`, the motion validator inflates each checked
+/// state by what the robots sweep on its motion (OmplSceneMotionValidator;
+/// throws InputError when the checker takes no per-robot margins).
 inline std::shared_ptr<OmplSceneValidityChecker> use_nncd_collision_checker(const ompl::base::SpaceInformationPtr& si,
                                                                             const Problem& problem,
-                                                                            std::shared_ptr<Checker> checker) {
+                                                                            std::shared_ptr<Checker> checker,
+                                                                            bool per_motion_margins = false) {
   auto validity = std::make_shared<OmplSceneValidityChecker>(si, problem, std::move(checker));
+  auto motion = per_motion_margins
+                    ? std::make_shared<OmplSceneMotionValidator>(si, validity, problem_motion_sweep(problem))
+                    : std::make_shared<OmplSceneMotionValidator>(si);
   const bool was_setup = si->isSetup();
   si->setStateValidityChecker(validity);
-  si->setMotionValidator(std::make_shared<OmplSceneMotionValidator>(si));
+  si->setMotionValidator(std::move(motion));
   if (was_setup) si->setup();
   return validity;
 }
