@@ -549,7 +549,8 @@ TEST(CliPlan, BadArgumentsExitTwo) {
       {{"plan", "--planner", "sprm_star", "--scenario", "hypercube:d=4", "--checker", "box"},
        "checker box does not check the hypercube (expected: hypercube)"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--checker", "hypercube"},
-       "checker hypercube does not check a rigid-body scene (expected one of: fcl, box, ccd_gjk, ccd_mpr)"},
+       "checker hypercube does not check a rigid-body scene (expected one of: fcl, box, ccd_gjk, ccd_mpr, "
+       "omplapp_fcl)"},
       {{"plan", "--planner", "rrt_star", "--scenario", "grid3d", "--nn", "random_grid"},
        "--nn random_grid does not answer nearest queries, which rrt_star asks"},
       {{"plan", "--planner", "sprm_star", "--scenario", "grid3d", "--nn", "random_grid", "--connect", "knn"},

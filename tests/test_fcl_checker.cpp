@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "alloc_counter.hpp"
+#include "nncd/collision/checker_registry.hpp"
 #include "nncd/collision/clearance_field.hpp"
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/collision/sphere_tree.hpp"
@@ -157,6 +158,35 @@ std::vector<SceneCase> scene_cases() {
           {"spatial_3_robots", test::spatial_scene(3, 20, 12)},
           {"planar_4_robots", test::planar_scene(4, 25, 13)},
           {"planar_empty_world", test::planar_scene(3, 0, 14)}};
+}
+
+// FCL as OMPL.app calls it is a registered checker too (the paper's stack
+// runs on it): by name it answers as the fcl checker on every pose, counts
+// its calls, and takes no margin, since OMPL.app inflates nothing.
+TEST(OmplAppFclChecker, IsARegisteredCheckerAnsweringAsFcl) {
+  const Scene scene = test::spatial_scene(2, 25, 31);
+  const std::unique_ptr<Checker> omplapp = make_checker("omplapp_fcl", scene, {}, "test");
+  EXPECT_EQ(omplapp->name(), "omplapp_fcl");
+  EXPECT_FALSE(omplapp->takes_robot_margins());
+  FclChecker fcl(scene);
+  const std::vector<double> poses = test::random_poses(scene, 1500, 32);
+  int valid = 0;
+  for (std::size_t i = 0; i < poses.size(); i += scene.state_size()) {
+    const bool expected = fcl.valid(&poses[i]);
+    ASSERT_EQ(omplapp->valid(&poses[i]), expected) << "pose " << i / scene.state_size();
+    valid += expected;
+  }
+  EXPECT_GT(valid, 100);
+  EXPECT_LT(valid, 1400);
+  EXPECT_EQ(omplapp->stats().calls, 1500u);
+  CheckerOptions inflated;
+  inflated.margin = 0.1;
+  try {
+    make_checker("omplapp_fcl", scene, inflated, "test");
+    ADD_FAILURE() << "omplapp_fcl took a margin";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checker omplapp_fcl has no option margin"), std::string::npos) << e.what();
+  }
 }
 
 // The contract: the same answer as FCL called the OMPL.app way, on every

@@ -138,7 +138,8 @@ class BothStacksSection(unittest.TestCase):
         counts = {"nn": 0, "knn": nn_calls, "rnn": 0, "ap": 0, "cd": cd_calls}
         time_s = {"nn": 0.0, "knn": nn_s, "rnn": 0.0, "ap": 0.0, "cd": cd_s, "total": cd_s + nn_s}
         return {"job": {"experiment": exp, "point": {"connect": "knn", "mu": 0.25, "d": d, "n": 100}, "seed": seed},
-                "result": {"chi": chi, "counts": counts, "time_s": time_s, "scenario": f"hypercube:d={d},mu=0.25"}}
+                "result": {"chi": chi, "counts": counts, "time_s": time_s, "scenario": f"hypercube:d={d},mu=0.25",
+                           "checker": "omplapp_fcl" if exp.endswith("_ompl") else "fcl"}}
 
     def section(self, ompl_work, ompl_cost):
         sys.path.insert(0, os.path.join(ROOT, "tools"))
@@ -165,6 +166,10 @@ class BothStacksSection(unittest.TestCase):
         self.assertIn("nncd, mu = 0.25: chi falls", text)
         self.assertIn("OMPL, mu = 0.25: chi rises", text)
 
+    def test_names_each_stacks_checker(self):
+        text, _ = self.section(1.0, 3.0)
+        self.assertIn("Checker underneath: `omplapp_fcl` on OMPL's stack, `fcl` on nncd's.", text)
+
     def test_same_work_other_cost_is_the_constants(self):
         text, _ = self.section(1.0, 3.0)
         self.assertIn("comes from the primitives' constants", text)
@@ -172,6 +177,33 @@ class BothStacksSection(unittest.TestCase):
     def test_other_work_same_cost_is_the_algorithm(self):
         text, _ = self.section(3.0, 3.0)  # three times the calls at the same seconds per call
         self.assertIn("comes from the algorithm: different work", text)
+
+
+class ResSection(unittest.TestCase):
+    """Table 5 names the per-motion margins and sets our checks per LP call
+    beside the paper's at its RES values."""
+
+    def test_per_motion_margins_and_checks_per_lp(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.res import section_res
+        records = []
+        for res, per_lp in ((0.01, 20.0), (0.02, 10.0), (0.04, 5.0)):
+            for seed in (1, 2):
+                counts = {"nn": 100, "rnn": 10, "cd": 100, "lp": 100, "cd_in_lp": int(100 * per_lp), "knn": 0,
+                          "ap": 0}
+                time_s = {"nn": 0.1, "knn": 0.0, "rnn": 0.0, "ap": 0.0, "cd": 1.0, "total": 1.2}
+                records.append({"job": {"experiment": "rrt_star_cubicles_res", "point": {"res": res, "N": 100},
+                                        "seed": seed},
+                                "result": {"chi": 0.1 * res, "counts": counts, "time_s": time_s, "solved": True,
+                                           "scenario": "cubicles:robots=1", "inflation": "motion", "margin": 0.0,
+                                           "sweep_margin_max": 100 * res, "new_state_check": "in-motion"}})
+        with tempfile.TemporaryDirectory() as tmp:
+            text = section_res(Study({}, records), Figures(tmp))
+        text = text.markdown()
+        self.assertIn("per motion, up to 2", text)  # 100 x 0.02
+        self.assertIn("Per LP call we check 20 at RES = 0.01 (the paper: 19.8)", text)
 
 
 if __name__ == "__main__":

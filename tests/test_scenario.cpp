@@ -547,7 +547,8 @@ TEST(CheckerRegistry, NamesAndErrors) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("unknown checker 'gjk'"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("fcl, box, ccd_gjk, ccd_mpr, hypercube"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fcl, box, ccd_gjk, ccd_mpr, omplapp_fcl, hypercube"), std::string::npos)
+        << e.what();
   }
   try {
     p.make_checker("hypercube");

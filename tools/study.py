@@ -141,6 +141,9 @@ PAPER_BATCH = ("--neighborhoods", "per-vertex")
 # ompl`; nncd/ompl/planners.hpp). Its experiments are named <nncd's>_ompl
 # and have the same points, so the report sets the two stacks side by side.
 OMPL_STACK = ("--stack", "ompl")
+# The paper's stack in full where nothing is inflated: FCL as OMPL.app calls
+# it underneath OMPL's planner, GNAT and motion validator.
+OMPLAPP_CHECKER = ("--checker", "omplapp_fcl")
 
 
 def point_key(point):
@@ -204,7 +207,8 @@ def rrt_star_against_d_ompl(name, scene):
     """Figs. 4, 5 on the paper's stack: OMPL's RRTstar with R-NN (the paper
     counts #R-NN), the same scenes and iterations."""
     def build(mode, scenes):
-        return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"], log, "ompl_RRTstar", est)
+        return [(point, argv + list(OMPL_STACK) + list(OMPLAPP_CHECKER) + ["--connect", "rnn"], log, "ompl_RRTstar",
+                 est)
                 for point, argv, log, _, est in rrt_star_against_d(name, scene)(mode, scenes)]
     return build
 
@@ -286,14 +290,15 @@ def rrt_star_cubicles_res(mode, scenes):
 
 def lbt_rrt_polygons_ompl(mode, scenes):
     # Fig. 7 on the paper's stack: OMPL's LBTRRT (K-NN, its only scheme).
-    return [(point, argv + list(OMPL_STACK) + ["--connect", "knn"],
+    return [(point, argv + list(OMPL_STACK) + list(OMPLAPP_CHECKER) + ["--connect", "knn"],
              log.replace("lbt_rrt_polygons", "lbt_rrt_polygons_ompl"), "ompl_LBTRRT", est)
             for point, argv, log, _, est in lbt_rrt_polygons(mode, scenes)]
 
 
 def rrt_star_cubicles_res_ompl(mode, scenes):
     # Fig. 8 on the paper's stack: OMPL's RRTstar (R-NN) and its motion
-    # validator at RES, the same inflated robot.
+    # validator at RES, the same per-motion margins, so nncd's fcl checker
+    # underneath (FCL as OMPL.app calls it has no margins).
     return [(point, argv + list(OMPL_STACK) + ["--connect", "rnn"],
              log.replace("rrt_star_cubicles_res", "rrt_star_cubicles_res_ompl"), "ompl_RRTstar", est)
             for point, argv, log, _, est in rrt_star_cubicles_res(mode, scenes)]

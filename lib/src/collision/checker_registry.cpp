@@ -6,6 +6,7 @@
 #include "nncd/collision/box_checker.hpp"
 #include "nncd/collision/ccd_checker.hpp"
 #include "nncd/collision/fcl_checker.hpp"
+#include "nncd/collision/omplapp_fcl_checker.hpp"
 #include "nncd/core/error.hpp"
 
 namespace nncd {
@@ -24,6 +25,9 @@ std::unique_ptr<Checker> make_gjk(const Scene& s, const CheckerOptions& o) {
 }
 std::unique_ptr<Checker> make_mpr(const Scene& s, const CheckerOptions& o) {
   return std::make_unique<CcdChecker>(s, CcdAlgorithm::kMpr, o);
+}
+std::unique_ptr<Checker> make_omplapp_fcl(const Scene& s, const CheckerOptions&) {
+  return std::make_unique<OmplAppFclChecker>(s);
 }
 std::unique_ptr<Checker> make_hypercube(const HypercubeWorld& w, const CheckerOptions& o) {
   return std::make_unique<HypercubeChecker>(w, o);
@@ -91,6 +95,12 @@ const Registry<CheckerEntry>& checkers() {
            nullptr},
           {{"ccd_mpr", "libccd's MPR on convex parts", {"solids", "scene", "needs:convex_parts"}, {margin_option()}},
            make_mpr,
+           nullptr},
+          {{"omplapp_fcl",
+            "FCL exactly as OMPL.app calls it (OBBRSS soups, fcl::collide per robot and pair): the paper's stack",
+            {"surfaces", "scene", "needs:meshes"},
+            {}},
+           make_omplapp_fcl,
            nullptr},
           {{"hypercube",
             "a point against one closed cube in [0,1]^d, O(d)",
@@ -178,7 +188,7 @@ CheckerOptions checker_options(std::string_view name, const ComponentOptions& gi
   const CheckerEntry& entry = checkers().at(name);
   const ResolvedOptions resolved(entry.info, given);
   CheckerOptions options;
-  options.margin = resolved.real("margin");
+  if (entry.info.option("margin") != nullptr) options.margin = resolved.real("margin");
   if (entry.info.option("bv") != nullptr) {
     options.bv = parse_bv_kind(resolved.choice("bv"));
     options.clearance_field = parse_clearance_field_mode(resolved.choice("clearance_field"));

@@ -1,6 +1,7 @@
 """Both software stacks: the experiments whose planner OMPL 1.5 has also run
 on the paper's stack (`nncd plan --stack ompl`: OMPL's planner of the same
-algorithm, its GNAT and motion validator, nncd's checker underneath), beside
+algorithm, its GNAT and motion validator, the checker each part names
+underneath: FCL as OMPL.app calls it, or nncd's where it inflates), beside
 nncd's own planners. Per figure: chi on both stacks, the paper's trend
 decided on each, and whether a difference between them comes from the
 algorithm (the two planners do different amounts of work: their counts
@@ -57,6 +58,14 @@ def ratio(a, b):
     return a / b if a is not None and b not in (None, 0) else None
 
 
+def checker_note(study, ompl_exp, nncd_exp):
+    """Which checker each stack's runs had underneath (the run record's `checker`)."""
+    def names(exp):
+        return ", ".join(f"`{c}`" for c in sorted({r.get("checker", "?") for p in study.of(exp) for r in p.runs})) \
+            or "none (no run)"
+    return f"Checker underneath: {names(ompl_exp)} on OMPL's stack, {names(nncd_exp)} on nncd's."
+
+
 def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, where, planner, paper):
     groups = study.values(ompl_exp, group) if group else [None]
     series, verdicts, words = [], {}, []
@@ -108,6 +117,7 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
     body = [f"### {figure} on both stacks: OMPL's {planner} beside nncd's planner\n\n"
             "Claim checked here: the paper's trend of chi (its own section adds the figure's other criteria).",
             scenario_note(study, ompl_exp),
+            checker_note(study, ompl_exp, nncd_exp),
             plot,
             table(["point", "chi nncd [p20, p80]", "chi OMPL [p20, p80]", "#CD OMPL / nncd", "#NN calls OMPL / nncd",
                    "s per CD call OMPL / nncd", "s per NN call OMPL / nncd"], rows)]
@@ -134,7 +144,8 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
 def section_stacks(study, figures):
     body = ["Every experiment whose planner OMPL 1.5 has runs again on the paper's software stack "
             "(`nncd plan --stack ompl`: OMPL's planner of the same algorithm, OMPL's GNAT and motion validator, "
-            "nncd's checker underneath), with the same points. A figure whose claim holds on one stack and not the "
+            "and FCL as OMPL.app calls it underneath, or nncd's checker where the robot is inflated), with the "
+            "same points. A figure whose claim holds on one stack and not the "
             "other is explained by the counts and the cost per call below."]
     summary = []
     for pair in PAIRS:
