@@ -37,6 +37,7 @@
 #include <map>
 #include <memory>
 #include <string_view>
+#include <vector>
 
 #include "bench_problems.hpp"
 #include "nncd/collision/checker_registry.hpp"
@@ -168,10 +169,11 @@ bool sweeps_lp(const std::string& checker) {
 }
 
 // The checkers that apply to a problem (the registry's, with FCL as OMPL.app
-// calls it after nncd's fcl).
+// calls it, the peer, right after nncd's fcl).
 std::vector<std::string> bench_checkers_for(const Problem& problem) {
   if (problem.hypercube) return {problem.default_checker()};
   std::vector<std::string> out = checkers_for(*problem.scene);
+  std::erase(out, std::string(kPeer));
   out.insert(out.begin() + 1, kPeer);
   return out;
 }

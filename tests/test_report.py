@@ -206,6 +206,48 @@ class ResSection(unittest.TestCase):
         self.assertIn("Per LP call we check 20 at RES = 0.01 (the paper: 19.8)", text)
 
 
+class LazySection(unittest.TestCase):
+    """Fig. 9b is also judged where the paper judges it: at 1.28 x the optimum,
+    taken as the best cost any run found."""
+
+    def test_times_at_the_papers_level(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.lazy import section_lazy
+        # (connect, n) -> (seconds, cost): K-NN reaches 128 at 0.4 s, the heuristic at 0.1 s.
+        curves = {"knn": [(1000, 0.2, 200.0), (2000, 0.4, 128.0), (4000, 0.8, 110.0)],
+                  "rnn-heuristic": [(1000, 0.1, 128.0), (2000, 0.2, 115.0), (4000, 0.4, 100.0)],
+                  "rnn": [(1000, 0.05, None), (2000, 0.1, None), (4000, 0.2, None)]}
+        records = []
+        for connect, points in curves.items():
+            for n, seconds, c in points:
+                for seed in (1, 2):
+                    result = {"solved": c is not None, "cost": c, "time_s": {"total": seconds}, "vertices": n // 3,
+                              "edges": n, "radius": 1.0 if connect == "rnn" else 2.0, "scenario": "cubicles"}
+                    records.append({"job": {"experiment": "lazy_sprm_star_cost", "seed": seed,
+                                            "point": {"scenario": "cubicles", "connect": connect, "n": n}},
+                                    "result": result})
+        with tempfile.TemporaryDirectory() as tmp:
+            text = section_lazy(Study({}, records), Figures(tmp)).markdown()
+        self.assertIn("| cubicles | 128 (1.28 x 100) | 100 ms | not reached | 400 ms | 4 |", text)
+        self.assertIn("at 1.28 x the best cost 4", text)
+        self.assertIn("**Agrees.**", text)
+        # A larger eta (lazy_sprm_star_cost_eta) reaches the same level sooner: the table and the why.
+        for n, seconds, c in ((1000, 0.05, 126.0), (2000, 0.1, 100.0)):
+            for seed in (1, 2):
+                records.append({"job": {"experiment": "lazy_sprm_star_cost_eta", "seed": seed,
+                                        "point": {"scenario": "cubicles", "connect": "rnn-heuristic", "eta": 2.0,
+                                                  "n": n}},
+                                "result": {"solved": True, "cost": c, "time_s": {"total": seconds}, "vertices": n // 3,
+                                           "edges": n * 2, "radius": 3.0, "scenario": "cubicles"}})
+        with tempfile.TemporaryDirectory() as tmp:
+            text = section_lazy(Study({}, records), Figures(tmp)).markdown()
+        self.assertIn("| cubicles | 2 | 2000 | 6.01 | 100 | 50 ms | 8 |", text)
+        self.assertIn("K-NN / heuristic is 4 at eta = 1, 8 at eta = 2", text)
+        self.assertIn("grows with the neighbours a larger eta buys it", text)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--nncd", default=NNCD, help="the nncd binary (asked for each scene's m)")

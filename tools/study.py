@@ -322,6 +322,20 @@ def lazy_sprm_star_cost(mode, scenes):
     return out
 
 
+def lazy_sprm_star_cost_eta(mode, scenes):
+    # Fig. 9b, why the heuristic's speed-up depends on Eq. 1's constant: R-NN
+    # with the heuristic on cubicles at eta = 1.5 and 2 (eta = 1 and K-NN are
+    # in lazy_sprm_star_cost). At eta = 1 its projected radius gives fewer
+    # neighbours per vertex than k_n; a larger eta buys the denser roadmap,
+    # and the shorter route, at the same n.
+    ns = [1000, 2000, 4000, 8000] if mode == "quick" else [1000, 2000, 4000, 8000, 16000]
+    scenario = scenes.one_robot("cubicles:robots=1,scale=25")
+    return [({"scenario": scene_label(scenario), "connect": "rnn-heuristic", "eta": eta, "n": n},
+             plan("lazy_sprm_star", scenario, n, "--connect", "rnn-heuristic", "--eta", eta, *PAPER_BATCH),
+             f"lazy_sprm_star_cost_eta {scene_label(scenario)} eta={eta} n={n}", "nncd_lazy_sprm_star_rnn-heuristic",
+             n / 4000 * 2 * eta ** 3) for eta in (1.5, 2.0) for n in ns]
+
+
 def nn_backends(mode, scenes):
     # Beyond the paper: the whole planner's time and chi against the NN
     # structure, the paper's closing claim that a better NN structure pays.
@@ -349,6 +363,7 @@ EXPERIMENTS = [
     Experiment("lbt_rrt_polygons", "Fig. 7, Table 4", lbt_rrt_polygons),
     Experiment("rrt_star_cubicles_res", "Fig. 8, Table 5", rrt_star_cubicles_res),
     Experiment("lazy_sprm_star_cost", "Fig. 9b", lazy_sprm_star_cost),
+    Experiment("lazy_sprm_star_cost_eta", "Fig. 9b (Eq. 1's constant)", lazy_sprm_star_cost_eta),
     # The paper's stack (OMPL's planners), beside nncd's: fewer runs per point.
     Experiment("rrt_star_cubicles_open_d_ompl", "Fig. 4, Fig. 5 on OMPL's RRTstar", rrt_star_cubicles_open_d_ompl,
                {"quick": 3, "full": 20}),

@@ -27,6 +27,45 @@ def cost_curve(study, exp, scenario, connect):
     return [(p.stat(total), p.stat(cost), p) for p in pts if p.runs]
 
 
+ETA_EXP = "lazy_sprm_star_cost_eta"
+
+
+def eta_curves(study, scenario):
+    """{eta: cost curve} of R-NN with the heuristic at larger Eq. 1 constants (lazy_sprm_star_cost_eta)."""
+    etas = sorted({p.point["eta"] for p in study.of(ETA_EXP, scenario=scenario)})
+    return {eta: [(p.stat(total), p.stat(cost), p)
+                  for p in sorted(study.of(ETA_EXP, scenario=scenario, eta=eta), key=lambda p: p.point["n"]) if p.runs]
+            for eta in etas}
+
+
+def edges_per_vertex(p):
+    return float(np.mean([r["edges"] / max(r["vertices"], 1) for r in p.runs])) if p.runs else None
+
+
+def eta_rows(scenario, curves, knn, level):
+    """One row per eta (1: the main experiment's): the largest n's cost and edges per vertex, the time to
+    `level`, and K-NN's time over it (a lower bound when K-NN does not reach it: its largest n's time)."""
+    rows, speedups = [], {}
+    knn_time = reach_time(knn, level) if level is not None else None
+    knn_last = knn[-1][0].mean if knn else None
+    for eta, curve in curves.items():
+        if not curve:
+            continue
+        t_last, c_last, p_last = curve[-1]
+        t = reach_time(curve, level) if level is not None else None
+        if t is not None and knn_time is not None:
+            ratio, cell = knn_time / t, fmt(knn_time / t, 3)
+        elif t is not None and knn_last is not None:
+            ratio, cell = knn_last / t, f"> {fmt(knn_last / t, 3)} (K-NN did not reach it)"
+        else:
+            ratio, cell = None, DASH
+        speedups[eta] = (ratio, knn_time is None)
+        rows.append([scenario, fmt(eta, 3), p_last.point["n"], fmt(edges_per_vertex(p_last), 3),
+                     fmt(c_last.mean, 4) if c_last else DASH, fmt_seconds(t) if t is not None else "not reached",
+                     cell])
+    return rows, speedups
+
+
 def identical_fraction(study, exp, scenario):
     """Share of (n, seed) pairs where R-NN with and without the heuristic chose the same radius."""
     radius = {}
@@ -46,7 +85,7 @@ def section_lazy(study, figures):
     scenarios = study.values(exp, "scenario")
     body = [scenario_note(study, exp), failure_note(study, exp)]
     fig, axs = axes(max(len(scenarios), 1))
-    reach_rows, summaries, tables = [], [], []
+    reach_rows, paper_rows, summaries, tables, eta_table, eta_words = [], [], [], [], [], []
     for ax, scenario in zip(axs, scenarios or [None]):
         if scenario is None:
             no_data(ax, "no runs")
@@ -71,6 +110,14 @@ def section_lazy(study, figures):
         reached = [b for b in best.values() if b is not None]
         level = max(reached) if reached else None
         times = {c: reach_time(curves[c], level) if level is not None else None for c, *_ in SCHEMES}
+        # The paper's level: 1.28 x the optimum (its Fig. 9b normalises costs by it). Our optimum is the
+        # best cost any run found, an upper bound: the level may sit above the paper's, never below.
+        etas = eta_curves(study, scenario)
+        runs_best = min((r["cost"] for cv in [*curves.values(), *etas.values()] for _, _, p in cv for r in p.runs
+                         if r.get("solved")), default=None)
+        paper_level = FIG9B["target_cost"] * runs_best if runs_best is not None else None
+        paper_times = {c: reach_time(curves[c], paper_level) if paper_level is not None else None
+                       for c, *_ in SCHEMES}
         if level is not None:
             ax.axhline(level, ls="--", color="grey", lw=0.8)
             for c, *_ in SCHEMES:
@@ -84,10 +131,20 @@ def section_lazy(study, figures):
         ratio = times["knn"] / times["rnn-heuristic"] if times["knn"] and times["rnn-heuristic"] else None
         reach_rows.append([scenario, fmt(level, 4), *[fmt_seconds(times[c]) if times[c] is not None else "not reached"
                                                       for c, *_ in SCHEMES], fmt(ratio, 3)])
+        paper_ratio = (paper_times["knn"] / paper_times["rnn-heuristic"]
+                       if paper_times["knn"] and paper_times["rnn-heuristic"] else None)
+        paper_rows.append([scenario, f"{fmt(paper_level, 4)} ({FIG9B['target_cost']} x {fmt(runs_best, 4)})"
+                           if paper_level is not None else DASH,
+                           *[fmt_seconds(paper_times[c]) if paper_times[c] is not None else "not reached"
+                             for c, *_ in SCHEMES], fmt(paper_ratio, 3)])
         same = identical_fraction(study, exp, scenario)
         epv = {c: float(np.mean([r["edges"] / max(r["vertices"], 1) for _, _, p in curves[c] for r in p.runs]))
                if curves[c] else None for c, *_ in SCHEMES}
-        summaries.append((scenario, ratio, same, times, epv))
+        summaries.append((scenario, ratio, same, times, epv, paper_ratio))
+        if etas:
+            rows, speedups = eta_rows(scenario, {1.0: curves["rnn-heuristic"], **etas}, curves["knn"], paper_level)
+            eta_table.extend(rows)
+            eta_words.append((scenario, speedups))
     fig.suptitle("Fig. 9b: Lazy-sPRM*, solution cost against time")
     body.append("### Fig. 9b: solution cost against time\n\n" +
                 figures.save(fig, "fig9b_lazy_sprm_star_cost", "Fig. 9b: Lazy-sPRM*, cost against time"))
@@ -95,23 +152,39 @@ def section_lazy(study, figures):
                 "scheme reaches (over points solved in at least half their runs); each scheme's time is "
                 "interpolated along its own curve.\n\n" +
                 table(["scenario", "cost level", *[label for _, label, *_ in SCHEMES], "K-NN / heuristic"], reach_rows))
+    body.append(f"### Table (Fig. 9b): time to reach the paper's level, {FIG9B['target_cost']} x the optimum\n\n"
+                "The paper's Fig. 9b divides costs by the optimum and compares times at 1.28. Our optimum is the "
+                "best cost any run of the scene found (an upper bound of the true one, so this level is at or "
+                "above the paper's).\n\n" +
+                table(["scenario", "cost level", *[label for _, label, *_ in SCHEMES], "K-NN / heuristic"], paper_rows))
+    if eta_table:
+        body.append("### Table (Fig. 9b): the heuristic against Eq. 1's constant eta\n\n"
+                    "R-NN with the heuristic at larger eta (the paper's Eq. 1 factor; eta = 1 is the experiment "
+                    "above), at the paper's level of the table before; K-NN as above.\n\n" +
+                    table(["scenario", "eta", "largest n", "edges per vertex there", "cost there",
+                           "time to the paper's level", "K-NN / this"], eta_table))
     body.append("### Table (Fig. 9b): cost and time per n\n\n" +
                 table(["scenario", "scheme", "samples", "vertices", "time [p20, p80] (s)", "cost [p20, p80]",
                        "solved/runs"], tables))
     words, agree, declines, projects = [], [], [], []
     mixed = "**Agrees on some scenes, differs on others.**"
-    for scenario, ratio, same, times, epv in summaries:
+    for scenario, ratio, same, times, epv, paper_ratio in summaries:
         share = fmt(100 * same, 3) if same is not None else DASH
         declined = same is not None and same >= 0.99
         (declines if declined else projects).append(f"`{scenario}`")
         heur = (f"the heuristic declines here (R-NN with and without it use the same radius in {share}% of the "
                 "paired runs, so their costs coincide)" if declined
                 else f"the heuristic projects here (the same radius in {share}% of the paired runs)")
+        at_paper = (f"at {FIG9B['target_cost']} x the best cost {fmt(paper_ratio, 3)}" if paper_ratio is not None
+                    else f"at {FIG9B['target_cost']} x the best cost not measurable (a scheme did not reach it)")
         words.append(f"`{scenario}`: K-NN / heuristic time ratio {fmt(ratio, 3)}"
-                     f"{' (a scheme did not reach the level)' if ratio is None else ''}; {heur}; edges per vertex: "
+                     f"{' (a scheme did not reach the level)' if ratio is None else ''}, {at_paper}; {heur}; "
+                     "edges per vertex: "
                      + ", ".join(f"{label} {fmt(epv[c], 3)}" for c, label, *_ in SCHEMES))
-        if ratio is not None:
-            agree.append(ratio >= 2)
+        # Judged at the paper's level where both schemes reach it, else at the common one.
+        decisive = paper_ratio if paper_ratio is not None else ratio
+        if decisive is not None:
+            agree.append(decisive >= 2)
     why = []
     if declines:
         why.append(f"where the Sec. 5.3 heuristic declines ({', '.join(declines)}: its projected radius is below "
@@ -121,6 +194,18 @@ def section_lazy(study, figures):
         why.append(f"where it projects ({', '.join(projects)}) it changes the radius, and the edges per vertex "
                    f"above show whether that bought the denser roadmap that the paper's {FIG9B['speedup']} speed-up "
                    "rests on")
+    for scenario, speedups in eta_words:
+        measured = {eta: r for eta, (r, _) in speedups.items() if r is not None}
+        if measured:
+            best_eta = max(measured, key=measured.get)
+            bound = speedups[best_eta][1]
+            why.append(f"on `{scenario}` the constant decides it: at the paper's level K-NN / heuristic is "
+                       + ", ".join(f"{fmt(r, 3)} at eta = {fmt(eta, 3)}" for eta, r in sorted(measured.items()))
+                       + f" ({'a lower bound: ' if bound else ''}K-NN's time "
+                       + ("at its largest n, which does not reach the level" if bound else "to the level")
+                       + ("), so the heuristic's advantage grows with the neighbours a larger eta buys it"
+                          if measured.get(max(measured), 0) > measured.get(1.0, float("inf")) else
+                          "), and a larger eta does not raise it"))
     body.append(
         f"**Paper vs nncd (Fig. 9b).** The paper: {FIG9B['claim']} "
         f"Ours: {'; '.join(words) or DASH}. "
