@@ -243,8 +243,9 @@ class LazySection(unittest.TestCase):
                                            "edges": n * 2, "radius": 3.0, "scenario": "cubicles"}})
         with tempfile.TemporaryDirectory() as tmp:
             text = section_lazy(Study({}, records), Figures(tmp)).markdown()
-        self.assertIn("| cubicles | 2 | 2000 | 6.01 | 100 | 50 ms | 8 |", text)
-        self.assertIn("K-NN / heuristic is 4 at eta = 1, 8 at eta = 2", text)
+        # K-NN's best mean cost is 110 (0.8 s); eta = 2 reaches it at 0.081 s, eta = 1 at 0.267 s.
+        self.assertIn("| cubicles | 2 | 2000 | 6.01 | 100 | 50 ms | 8 | 80.8 ms (110) | 9.9 |", text)
+        self.assertIn("K-NN / heuristic is 3 at eta = 1, 9.9 at eta = 2", text)
         self.assertIn("grows with the neighbours a larger eta buys it", text)
 
 

@@ -310,7 +310,8 @@ def lazy_sprm_star_cost(mode, scenes):
     # paper's scene; bounded by the whole floor, as OMPL.app's robot is by its
     # world) and on random_polygons with 2 robots (R2^2 x SO2^2). On both the
     # heuristic's projected radius exceeds r_n at these n.
-    ns = [250, 500, 1000, 2000, 4000, 8000] if mode == "quick" else [250, 500, 1000, 2000, 4000, 8000, 16000]
+    ns = [250, 500, 1000, 2000, 4000, 8000, 16000] if mode == "quick" else \
+        [250, 500, 1000, 2000, 4000, 8000, 16000, 32000]
     out = []
     for scenario in (scenes.one_robot("cubicles:robots=1,scale=25"), "random_polygons:robots=2,polygons=20"):
         for connect in ("rnn", "rnn-heuristic", "knn"):
@@ -328,7 +329,7 @@ def lazy_sprm_star_cost_eta(mode, scenes):
     # in lazy_sprm_star_cost). At eta = 1 its projected radius gives fewer
     # neighbours per vertex than k_n; a larger eta buys the denser roadmap,
     # and the shorter route, at the same n.
-    ns = [1000, 2000, 4000, 8000] if mode == "quick" else [1000, 2000, 4000, 8000, 16000]
+    ns = [1000, 2000, 4000, 8000, 16000] if mode == "quick" else [1000, 2000, 4000, 8000, 16000, 32000]
     scenario = scenes.one_robot("cubicles:robots=1,scale=25")
     return [({"scenario": scene_label(scenario), "connect": "rnn-heuristic", "eta": eta, "n": n},
              plan("lazy_sprm_star", scenario, n, "--connect", "rnn-heuristic", "--eta", eta, *PAPER_BATCH),

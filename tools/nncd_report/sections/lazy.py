@@ -43,26 +43,33 @@ def edges_per_vertex(p):
 
 
 def eta_rows(scenario, curves, knn, level):
-    """One row per eta (1: the main experiment's): the largest n's cost and edges per vertex, the time to
-    `level`, and K-NN's time over it (a lower bound when K-NN does not reach it: its largest n's time)."""
+    """One row per eta (1: the main experiment's): the largest n's cost and edges per vertex, and the time
+    to two levels with K-NN's time over it: the paper's `level`, and the best mean cost K-NN reaches at the
+    study's n (so that K-NN always reaches it). Where K-NN does not reach the paper's level its time at its
+    largest n is a lower bound. speedups: {eta: K-NN's time over this one's, at K-NN's best}."""
     rows, speedups = [], {}
+    knn_best = min((c.mean for _, c, p in knn if c is not None and p.solved >= 0.5 * len(p.runs)), default=None)
+    knn_at_best = reach_time(knn, knn_best) if knn_best is not None else None
     knn_time = reach_time(knn, level) if level is not None else None
     knn_last = knn[-1][0].mean if knn else None
     for eta, curve in curves.items():
         if not curve:
             continue
-        t_last, c_last, p_last = curve[-1]
+        _, c_last, p_last = curve[-1]
         t = reach_time(curve, level) if level is not None else None
         if t is not None and knn_time is not None:
-            ratio, cell = knn_time / t, fmt(knn_time / t, 3)
+            paper_cell = fmt(knn_time / t, 3)
         elif t is not None and knn_last is not None:
-            ratio, cell = knn_last / t, f"> {fmt(knn_last / t, 3)} (K-NN did not reach it)"
+            paper_cell = f"> {fmt(knn_last / t, 3)} (K-NN did not reach it)"
         else:
-            ratio, cell = None, DASH
-        speedups[eta] = (ratio, knn_time is None)
+            paper_cell = DASH
+        t_best = reach_time(curve, knn_best) if knn_best is not None else None
+        ratio = knn_at_best / t_best if t_best and knn_at_best else None
+        speedups[eta] = ratio
         rows.append([scenario, fmt(eta, 3), p_last.point["n"], fmt(edges_per_vertex(p_last), 3),
                      fmt(c_last.mean, 4) if c_last else DASH, fmt_seconds(t) if t is not None else "not reached",
-                     cell])
+                     paper_cell, f"{fmt_seconds(t_best)} ({fmt(knn_best, 4)})" if t_best is not None else "not reached",
+                     fmt(ratio, 3)])
     return rows, speedups
 
 
@@ -160,9 +167,11 @@ def section_lazy(study, figures):
     if eta_table:
         body.append("### Table (Fig. 9b): the heuristic against Eq. 1's constant eta\n\n"
                     "R-NN with the heuristic at larger eta (the paper's Eq. 1 factor; eta = 1 is the experiment "
-                    "above), at the paper's level of the table before; K-NN as above.\n\n" +
+                    "above), timed to the paper's level of the table before and to the best mean cost K-NN "
+                    "reaches at the study's n; K-NN as above.\n\n" +
                     table(["scenario", "eta", "largest n", "edges per vertex there", "cost there",
-                           "time to the paper's level", "K-NN / this"], eta_table))
+                           "time to the paper's level", "K-NN / this", "time to K-NN's best mean cost",
+                           "K-NN / this"], eta_table))
     body.append("### Table (Fig. 9b): cost and time per n\n\n" +
                 table(["scenario", "scheme", "samples", "vertices", "time [p20, p80] (s)", "cost [p20, p80]",
                        "solved/runs"], tables))
@@ -195,17 +204,15 @@ def section_lazy(study, figures):
                    f"above show whether that bought the denser roadmap that the paper's {FIG9B['speedup']} speed-up "
                    "rests on")
     for scenario, speedups in eta_words:
-        measured = {eta: r for eta, (r, _) in speedups.items() if r is not None}
+        measured = {eta: r for eta, r in speedups.items() if r is not None}
         if measured:
-            best_eta = max(measured, key=measured.get)
-            bound = speedups[best_eta][1]
-            why.append(f"on `{scenario}` the constant decides it: at the paper's level K-NN / heuristic is "
-                       + ", ".join(f"{fmt(r, 3)} at eta = {fmt(eta, 3)}" for eta, r in sorted(measured.items()))
-                       + f" ({'a lower bound: ' if bound else ''}K-NN's time "
-                       + ("at its largest n, which does not reach the level" if bound else "to the level")
-                       + ("), so the heuristic's advantage grows with the neighbours a larger eta buys it"
-                          if measured.get(max(measured), 0) > measured.get(1.0, float("inf")) else
-                          "), and a larger eta does not raise it"))
+            grows = measured.get(max(measured), 0) > measured.get(1.0, 0)
+            why.append(f"on `{scenario}` Eq. 1's constant decides it: to the best mean cost K-NN reaches, K-NN / "
+                       "heuristic is " + ", ".join(f"{fmt(r, 3)} at eta = {fmt(eta, 3)}" for eta, r in
+                                                   sorted(measured.items()))
+                       + (" (eta = 1 does not reach it)" if 1.0 not in measured else "")
+                       + (", so the heuristic's advantage grows with the neighbours a larger eta buys it" if grows
+                          else ", and a larger eta does not raise it"))
     body.append(
         f"**Paper vs nncd (Fig. 9b).** The paper: {FIG9B['claim']} "
         f"Ours: {'; '.join(words) or DASH}. "
