@@ -779,6 +779,18 @@ TEST_F(CliMerge, OmplLogsOnePerExperimentOneRunPerJob) {
   EXPECT_NE(bad.err.find(b + ":3"), std::string::npos) << bad.err;
 }
 
+// The path of a solved `nncd plan` record passes the independent check of
+// `scenario`'s real robots at resolution `res`.
+void expect_recorded_path_valid(const nlohmann::json& record, const std::string& scenario, double res) {
+  PlannerResult result;
+  result.solved = true;
+  result.cost = record["cost"].get<double>();
+  result.path = record["path"].get<std::vector<std::vector<double>>>();
+  PlannerOptions options;
+  options.spacing = MotionSpacing::resolution(res);
+  testing_planners::expect_valid_path(make_scenario(scenario), options, result);
+}
+
 // --inflate --inflation uniform: the margin is linear in --res
 // (resolution_inflation_margin), so it doubles with it, and the path found
 // with it is valid for the real robot checked finely.
@@ -802,13 +814,7 @@ TEST(CliPlan, InflateGrowsWithTheResolutionAndKeepsThePathValid) {
   EXPECT_EQ(nlohmann::json::parse(given.out)["margin"], 0.0125);
 
   ASSERT_TRUE(fine["solved"].get<bool>());
-  PlannerResult result;
-  result.solved = true;
-  result.cost = fine["cost"].get<double>();
-  result.path = fine["path"].get<std::vector<std::vector<double>>>();
-  PlannerOptions options;
-  options.spacing = MotionSpacing::resolution(0.002);
-  testing_planners::expect_valid_path(make_scenario("cubicles:robots=1"), options, result);
+  expect_recorded_path_valid(fine, "cubicles:robots=1", 0.002);
 }
 
 // --inflate (per motion, the default): the checker keeps its own margin,
@@ -835,13 +841,7 @@ TEST(CliPlan, InflatePerMotionKeepsThePathValidWhereOneMarginStalls) {
   EXPECT_EQ(uniform.count("sweep_margin_max"), 0u);
   EXPECT_GT(motion["vertices"].get<int>(), 2 * uniform["vertices"].get<int>());
   ASSERT_TRUE(motion["solved"].get<bool>());
-  PlannerResult result;
-  result.solved = true;
-  result.cost = motion["cost"].get<double>();
-  result.path = motion["path"].get<std::vector<std::vector<double>>>();
-  PlannerOptions options;
-  options.spacing = MotionSpacing::resolution(0.002);
-  testing_planners::expect_valid_path(make_scenario("cubicles:robots=1,scale=25,sections=1"), options, result);
+  expect_recorded_path_valid(motion, "cubicles:robots=1,scale=25,sections=1", 0.002);
   EXPECT_EQ(plan({})["inflation"], "none");
 
   // The OMPL stack: the same margins in its motion validator, the same order.
@@ -853,11 +853,8 @@ TEST(CliPlan, InflatePerMotionKeepsThePathValidWhereOneMarginStalls) {
   EXPECT_EQ(ompl_uniform["margin"], uniform["margin"]);
   EXPECT_EQ(ompl_uniform.count("sweep_margin_max"), 0u);
   EXPECT_GT(ompl_motion["vertices"].get<double>(), 1.5 * ompl_uniform["vertices"].get<double>());
-  if (ompl_motion["solved"].get<bool>()) {
-    result.cost = ompl_motion["cost"].get<double>();
-    result.path = ompl_motion["path"].get<std::vector<std::vector<double>>>();
-    testing_planners::expect_valid_path(make_scenario("cubicles:robots=1,scale=25,sections=1"), options, result);
-  }
+  if (ompl_motion["solved"].get<bool>())
+    expect_recorded_path_valid(ompl_motion, "cubicles:robots=1,scale=25,sections=1", 0.002);
   const CliResult box = run({"plan", "--stack", "ompl", "--planner", "rrt_star", "--scenario", "cubicles:robots=1",
                              "--checker", "box", "--inflate"});
   EXPECT_EQ(box.code, 2);
