@@ -114,13 +114,14 @@ void require_robot_margins(const Checker& checker) {
                      " checker takes no per-motion margins; give --inflation uniform or another --checker");
 }
 
-// The checker's options from --checker-option and --inflate (the uniform
-// margin that makes the LP at `spacing` safe); both together are an error.
-CheckerOptions planned_checker_options(const PlanArgs& args, const Problem& problem, const std::string& checker,
-                                       const MotionSpacing& spacing) {
+// The checker's options from --checker-option and --inflate (under
+// `inflation` "uniform", the margin that makes the LP at `spacing` safe);
+// both together are an error.
+CheckerOptions planned_checker_options(const PlanArgs& args, const std::string& inflation, const Problem& problem,
+                                       const std::string& checker, const MotionSpacing& spacing) {
   ComponentOptions given = ComponentOptions::parse(args.checker_options, "--checker-option");
   if (args.inflate && given.has("margin")) throw InputError("give --inflate or --checker-option margin=..., not both");
-  if (inflation_mode(args) == "uniform") given.set("margin", problem_inflation_margin(problem, spacing));
+  if (inflation == "uniform") given.set("margin", problem_inflation_margin(problem, spacing));
   return resolve_checker_options(checker, given, "--checker-option");
 }
 
@@ -154,14 +155,15 @@ int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   check_ompl_stack_request(request);
   const Problem problem = args.problem.load();
   request.checker_name = chosen_checker(problem, args.checker);
-  const CheckerOptions checker_options =
-      planned_checker_options(args, problem, request.checker_name, MotionSpacing::resolution(request.resolution));
+  const std::string inflation = inflation_mode(args);
+  const CheckerOptions checker_options = planned_checker_options(args, inflation, problem, request.checker_name,
+                                                                 MotionSpacing::resolution(request.resolution));
   request.margin = checker_options.margin;
-  request.per_motion_margins = inflation_mode(args) == "motion";
+  request.per_motion_margins = inflation == "motion";
   std::shared_ptr<Checker> checker = problem.make_checker(request.checker_name, checker_options);
   if (request.per_motion_margins) require_robot_margins(*checker);
   nlohmann::ordered_json json = plan_on_ompl_stack(problem, std::move(checker), request);
-  json["inflation"] = inflation_mode(args);
+  json["inflation"] = inflation;
   out << json.dump() << '\n';
   return 0;
 }
@@ -213,9 +215,10 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     throw InputError(std::string(args.step ? "--step" : "--res") + ": expected a positive spacing, got " +
                      format_number(options.spacing.value));
   const std::string checker_name = chosen_checker(problem, args.checker);
-  const CheckerOptions checker_options = planned_checker_options(args, problem, checker_name, options.spacing);
-  const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   const std::string inflation = inflation_mode(args);
+  const CheckerOptions checker_options =
+      planned_checker_options(args, inflation, problem, checker_name, options.spacing);
+  const std::unique_ptr<Checker> checker = problem.make_checker(checker_name, checker_options);
   std::optional<MotionSweep> sweep;
   if (inflation == "motion") {
     require_robot_margins(*checker);

@@ -304,14 +304,18 @@ def rrt_star_cubicles_res_ompl(mode, scenes):
             for point, argv, log, _, est in rrt_star_cubicles_res(mode, scenes)]
 
 
+def lazy_cost_ns(mode):
+    """The sample counts of Fig. 9b's runs."""
+    return [250, 500, 1000, 2000, 4000, 8000, 16000] + ([] if mode == "quick" else [32000])
+
+
 def lazy_sprm_star_cost(mode, scenes):
     # Fig. 9b: Lazy-sPRM*'s solution cost against time, R-NN with and without
     # the Sec. 5.3 heuristic and K-NN, on cubicles at OMPL.app's scale (the
     # paper's scene; bounded by the whole floor, as OMPL.app's robot is by its
     # world) and on random_polygons with 2 robots (R2^2 x SO2^2). On both the
     # heuristic's projected radius exceeds r_n at these n.
-    ns = [250, 500, 1000, 2000, 4000, 8000, 16000] if mode == "quick" else \
-        [250, 500, 1000, 2000, 4000, 8000, 16000, 32000]
+    ns = lazy_cost_ns(mode)
     out = []
     for scenario in (scenes.one_robot("cubicles:robots=1,scale=25"), "random_polygons:robots=2,polygons=20"):
         for connect in ("rnn", "rnn-heuristic", "knn"):
@@ -329,7 +333,7 @@ def lazy_sprm_star_cost_eta(mode, scenes):
     # in lazy_sprm_star_cost). At eta = 1 its projected radius gives fewer
     # neighbours per vertex than k_n; a larger eta buys the denser roadmap,
     # and the shorter route, at the same n.
-    ns = [1000, 2000, 4000, 8000, 16000] if mode == "quick" else [1000, 2000, 4000, 8000, 16000, 32000]
+    ns = [n for n in lazy_cost_ns(mode) if n >= 1000]  # below, no scheme solves
     scenario = scenes.one_robot("cubicles:robots=1,scale=25")
     return [({"scenario": scene_label(scenario), "connect": "rnn-heuristic", "eta": eta, "n": n},
              plan("lazy_sprm_star", scenario, n, "--connect", "rnn-heuristic", "--eta", eta, *PAPER_BATCH),

@@ -30,7 +30,6 @@
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
-#include <string>
 #include <vector>
 
 #include "nncd/local/motion_sweep.hpp"
@@ -78,24 +77,22 @@ concept MarginSettable = requires(C& c, const double* m) {
 template <Space S, class C>
 class DiscreteMotionValidator {
  public:
-  /// `sweep` (may be null: no margins) must outlive this object.
+  /// `sweep` (may be null: no margins) is copied.
   DiscreteMotionValidator(const S& space, C& checker, MotionSpacing spacing, const MotionSweep* sweep = nullptr)
       : space_(space),
         checker_(checker),
         segment_(spacing.segment_length(space.extent())),
-        sweep_(sweep),
         scratch_(static_cast<std::size_t>(space.state_size())) {
     if (!(segment_ > 0.0) || !std::isfinite(segment_))
       throw std::invalid_argument("DiscreteMotionValidator: the spacing must be a positive length");
-    if (sweep_) {
+    if (sweep) {
       bool takes = false;
       if constexpr (MarginSettable<C>) takes = checker.takes_robot_margins();
       if (!takes)
         throw std::invalid_argument(
             "DiscreteMotionValidator: the checker takes no per-robot margins, "
             "which a sweep needs");
-      widths_.resize(static_cast<std::size_t>(sweep_->robot_count()));
-      margins_.resize(widths_.size());
+      margins_.emplace(*sweep);
     }
     std::vector<Atom> atoms = space.atoms();
     if (spacing.mode == MotionSpacing::Mode::kResolution && atoms.size() > 1) {
@@ -129,9 +126,8 @@ class DiscreteMotionValidator {
     const auto l = static_cast<std::size_t>(label);
     ++stats_.motions[l];
     const int n = segment_count(a, b);
-    if (sweep_ && n >= 1) sweep_->segment_sweep(a, b, n, widths_.data());
-    // The sweep's margin factor of each checked state (motion_sweep.hpp).
-    bool ok = check(b, l, n == 1 ? 1.0 : 0.0);
+    if (margins_) margins_->begin(a, b, n);
+    bool ok = check(b, l, MotionMargins::end_factor(n));
     if (ok && n >= 2) {
       // Breadth-first bisection of [1, n - 1]; the queue is reused, so it
       // allocates only when a motion longer than any before it arrives.
@@ -141,7 +137,7 @@ class DiscreteMotionValidator {
         const auto [lo, hi] = queue_[head];
         const int mid = (lo + hi) / 2;
         space_.interpolate(a, b, static_cast<double>(mid) / n, scratch_.data());
-        if (!check(scratch_.data(), l, mid == 1 || mid == n - 1 ? 1.0 : 0.5)) {
+        if (!check(scratch_.data(), l, MotionMargins::interior_factor(mid, n))) {
           ok = false;
           break;
         }
@@ -150,7 +146,7 @@ class DiscreteMotionValidator {
       }
     }
     if (!ok) ++stats_.invalid[l];
-    if (factor_ != 0.0) set_factor(0.0);
+    set_margins(0.0);
     return ok;
   }
 
@@ -159,37 +155,24 @@ class DiscreteMotionValidator {
 
  private:
   // `factor` x each robot's sweep per segment is the state's margin; 0: the
-  // checker's own margin.
+  // checker's own margin (motion_sweep.hpp).
   bool check(const double* state, std::size_t label, double factor) {
     ++stats_.cd_calls[label];
-    if (sweep_ && factor != factor_) set_factor(factor);
+    set_margins(factor);
     return checker_.valid(state);
   }
 
-  void set_factor(double factor) {
-    factor_ = factor;
-    if constexpr (MarginSettable<C>) {
-      if (factor == 0.0) {
-        checker_.set_robot_margins(nullptr);
-        return;
-      }
-      for (std::size_t i = 0; i < widths_.size(); ++i) {
-        margins_[i] = factor * widths_[i];
-        stats_.largest_margin = std::max(stats_.largest_margin, margins_[i]);
-      }
-      checker_.set_robot_margins(margins_.data());
-    }
+  void set_margins(double factor) {
+    if constexpr (MarginSettable<C>)
+      if (margins_) margins_->apply(checker_, factor, stats_.largest_margin);
   }
 
   const S& space_;
   C& checker_;
   double segment_;
-  const MotionSweep* sweep_;
-  std::vector<double> widths_;          // per robot: what it sweeps per segment of this motion
-  std::vector<double> margins_;         // per robot: the margin set on the checker
-  double factor_ = 0.0;                 // the margins' factor now (0: the checker's own)
-  std::optional<CompoundSpace> atoms_;  // the space atom by atom, under a resolution with several atoms
-  std::vector<double> atom_segments_;   // per atom: 1 / (f x its extent)
+  std::optional<MotionMargins> margins_;  // with a sweep
+  std::optional<CompoundSpace> atoms_;    // the space atom by atom, under a resolution with several atoms
+  std::vector<double> atom_segments_;     // per atom: 1 / (f x its extent)
   std::vector<double> scratch_;
   std::vector<std::array<int, 2>> queue_;
   MotionStats stats_;

@@ -59,7 +59,6 @@
 // time (OMPL's single-threaded planners; PRM's second thread only searches
 // its graph).
 
-#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -184,7 +183,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
   explicit OmplSceneMotionValidator(const ompl::base::SpaceInformationPtr& si)
       : MotionValidator(si), space_(si->getStateSpace()), test_(space_->allocState()) {}
   /// Per-motion margins on `validity`'s checker. Throws InputError when that
-  /// checker takes no per-robot margins, or `sweep` has another robot count.
+  /// checker takes no per-robot margins.
   OmplSceneMotionValidator(const ompl::base::SpaceInformationPtr& si,
                            std::shared_ptr<const OmplSceneValidityChecker> validity, MotionSweep sweep)
       : OmplSceneMotionValidator(si) {
@@ -193,13 +192,11 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
                        " checker takes no per-robot margins, which per-motion margins need");
     const auto values = static_cast<std::size_t>(validity->checker().state_size());
     a_.resize(values), b_.resize(values);
-    widths_.resize(static_cast<std::size_t>(sweep.robot_count()));
-    margins_.resize(widths_.size());
     validity_ = std::move(validity);
-    sweep_.emplace(std::move(sweep));
+    margins_.emplace(std::move(sweep));
   }
   ~OmplSceneMotionValidator() override {
-    if (factor_ != 0.0) validity_->checker().set_robot_margins(nullptr);
+    set_margins(0.0);
     space_->freeState(test_);
   }
   OmplSceneMotionValidator(const OmplSceneMotionValidator&) = delete;
@@ -209,7 +206,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
     // s1 is assumed valid.
     const int n = static_cast<int>(space_->validSegmentCount(s1, s2));
     begin(s1, s2, n);
-    bool ok = check(s2, n == 1 ? 1.0 : 0.0);
+    bool ok = check(s2, MotionMargins::end_factor(n));
     if (ok && n >= 2) {
       queue_.clear();  // reused: grows only for a motion longer than any before
       queue_.emplace_back(1, n - 1);
@@ -217,7 +214,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
         const auto [lo, hi] = queue_[head];
         const int mid = (lo + hi) / 2;
         space_->interpolate(s1, s2, static_cast<double>(mid) / static_cast<double>(n), test_);
-        if (!check(test_, end_factor(mid, n))) {
+        if (!check(test_, MotionMargins::interior_factor(mid, n))) {
           ok = false;
           break;
         }
@@ -225,7 +222,7 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
         if (hi > mid) queue_.emplace_back(mid + 1, hi);
       }
     }
-    finish();
+    set_margins(0.0);
     ++(ok ? valid_ : invalid_);
     return ok;
   }
@@ -242,13 +239,13 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
     };
     for (int j = 1; j < n; ++j) {
       space_->interpolate(s1, s2, static_cast<double>(j) / static_cast<double>(n), test_);
-      if (!check(test_, end_factor(j, n))) {
+      if (!check(test_, MotionMargins::interior_factor(j, n))) {
         fail_after(j - 1);
         break;
       }
     }
-    if (ok && !check(s2, n == 1 ? 1.0 : 0.0)) fail_after(n - 1);
-    finish();
+    if (ok && !check(s2, MotionMargins::end_factor(n))) fail_after(n - 1);
+    set_margins(0.0);
     ++(ok ? valid_ : invalid_);
     return ok;
   }
@@ -259,38 +256,21 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
   double largest_margin() const { return largest_margin_; }
 
  private:
-  // The margin factor of interior state j of n (motion_sweep.hpp): next to
-  // an end it covers the whole segment to it.
-  static double end_factor(int j, int n) { return j == 1 || j == n - 1 ? 1.0 : 0.5; }
-
   void begin(const ompl::base::State* s1, const ompl::base::State* s2, int n) const {
-    if (!sweep_ || n < 1) return;
+    if (!margins_ || n < 1) return;
     validity_->to_nncd(s1, a_.data());
     validity_->to_nncd(s2, b_.data());
-    sweep_->segment_sweep(a_.data(), b_.data(), n, widths_.data());
+    margins_->begin(a_.data(), b_.data(), n);
   }
 
-  void finish() const {
-    if (factor_ != 0.0) set_factor(0.0);
-  }
-
-  void set_factor(double factor) const {
-    factor_ = factor;
-    Checker& checker = validity_->checker();
-    if (factor == 0.0) {
-      checker.set_robot_margins(nullptr);
-      return;
-    }
-    for (std::size_t i = 0; i < widths_.size(); ++i) {
-      margins_[i] = factor * widths_[i];
-      largest_margin_ = std::max(largest_margin_, margins_[i]);
-    }
-    checker.set_robot_margins(margins_.data());
+  // factor x each robot's sweep per segment (motion_sweep.hpp); 0: the checker's own.
+  void set_margins(double factor) const {
+    if (margins_) margins_->apply(validity_->checker(), factor, largest_margin_);
   }
 
   bool check(const ompl::base::State* state, double factor) const {
     ++checks_;
-    if (sweep_ && factor != factor_) set_factor(factor);
+    set_margins(factor);
     return si_->isValid(state);
   }
 
@@ -300,9 +280,9 @@ class OmplSceneMotionValidator final : public ompl::base::MotionValidator {
   mutable std::uint64_t checks_ = 0;
   // Per-motion margins (null / empty without them).
   std::shared_ptr<const OmplSceneValidityChecker> validity_;
-  std::optional<MotionSweep> sweep_;
-  mutable std::vector<double> a_, b_, widths_, margins_;
-  mutable double factor_ = 0.0, largest_margin_ = 0.0;
+  mutable std::optional<MotionMargins> margins_;
+  mutable std::vector<double> a_, b_;  // the motion's ends in nncd's layout
+  mutable double largest_margin_ = 0.0;
 };
 
 /// Installs an OmplSceneValidityChecker (options.kind, FCL by default) and
