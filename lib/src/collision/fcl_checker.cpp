@@ -475,16 +475,18 @@ class FclImpl final : public FclChecker::Impl {
   // FCL's hierarchy as the collider reads it.
   static detail::ObbHierarchy hierarchy_of(const Model& model) {
     detail::ObbHierarchy out;
-    out.nodes.resize(static_cast<std::size_t>(model.getNumBVs()));
+    out.spheres.resize(static_cast<std::size_t>(model.getNumBVs()));
+    out.boxes.resize(static_cast<std::size_t>(model.getNumBVs()));
     for (int i = 0; i < model.getNumBVs(); ++i) {
       const fcl::BVNode<BV>& node = model.getBV(i);
       const fcl::OBBd& box = obb_of(node.bv);
-      detail::ObbHierarchy::Node& n = out.nodes[static_cast<std::size_t>(i)];
+      detail::ObbHierarchy::Sphere& sphere = out.spheres[static_cast<std::size_t>(i)];
+      sphere.centre = box.To;
+      sphere.radius = box.extent.norm();
+      detail::ObbHierarchy::Box& n = out.boxes[static_cast<std::size_t>(i)];
       n.axis = box.axis;
-      n.centre = box.To;
       n.extent = box.extent;
       n.size = box.size();
-      n.radius = box.extent.norm();
       n.first_child = node.first_child;
     }
     out.triangles.resize(static_cast<std::size_t>(model.num_tris));

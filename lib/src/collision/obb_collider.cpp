@@ -2,6 +2,10 @@
 
 #include <fcl/fcl.h>
 
+// The traversal's steps, inlined into collide(): called per node pair, they
+// are a few multiplications each, and a call per step costs as much again.
+#define NNCD_HOT_INLINE [[gnu::always_inline]] inline
+
 namespace nncd::detail {
 
 namespace {
@@ -53,9 +57,9 @@ inline bool boxes_disjoint(const Eigen::Matrix3d& ax, const Vec3& a, const Eigen
 ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
     : a_(&a),
       b_(&b),
-      node_stamp_(b.nodes.size(), 0),
+      centres_(b.spheres.size(), MappedCentre{Vec3::Zero(), 0, false}),
       triangle_stamp_(b.triangles.size(), 0),
-      nodes_(new Mapped[b.nodes.size()]),
+      axes_(new Eigen::Matrix3d[b.boxes.size()]),
       triangles_(new std::array<Vec3, 3>[b.triangles.size()]) {
   // Rounding in the sphere test is relative to the coordinates involved;
   // the test only rejects pairs apart by more than this.
@@ -65,30 +69,29 @@ ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
   next_front_.reserve(kMaxFront);
 }
 
-const Vec3& ObbCollider::mapped_centre(int i) {
-  Mapped& m = nodes_[i];
-  if (node_stamp_[i] != query_) {
-    node_stamp_[i] = query_;
+NNCD_HOT_INLINE const Vec3& ObbCollider::mapped_centre(int i) {
+  MappedCentre& m = centres_[i];
+  if (m.stamp != query_) {
+    m.stamp = query_;
     // fcl::overlap(R0, T0, b1, b2) computes R0 * b2.To + T0 for every pair;
     // the same expression, once. The axes wait for a box test (the sphere
     // test needs the centre alone).
-    m.centre = r_ * b_->nodes[i].centre + t_;
+    m.centre = r_ * b_->spheres[i].centre + t_;
     m.axis_mapped = false;
   }
   return m.centre;
 }
 
-const ObbCollider::Mapped& ObbCollider::mapped_node(int i) {
-  mapped_centre(i);
-  Mapped& m = nodes_[i];
+NNCD_HOT_INLINE const Eigen::Matrix3d& ObbCollider::mapped_axis(int i) {
+  MappedCentre& m = centres_[i];
   if (!m.axis_mapped) {
     m.axis_mapped = true;
-    m.axis.noalias() = r_ * b_->nodes[i].axis;  // fcl::overlap's R0 * b2.axis
+    axes_[i].noalias() = r_ * b_->boxes[i].axis;  // fcl::overlap's R0 * b2.axis
   }
-  return m;
+  return axes_[i];
 }
 
-const std::array<Vec3, 3>& ObbCollider::mapped_triangle(int t) {
+NNCD_HOT_INLINE const std::array<Vec3, 3>& ObbCollider::mapped_triangle(int t) {
   std::array<Vec3, 3>& m = triangles_[t];
   if (triangle_stamp_[t] != query_) {
     triangle_stamp_[t] = query_;
@@ -100,9 +103,66 @@ const std::array<Vec3, 3>& ObbCollider::mapped_triangle(int t) {
 
 bool ObbCollider::triangles_touch(int node_a, int node_b, TraversalCounts& counts) {
   ++counts.triangle_tests;
-  const auto& p = a_->triangles[a_->nodes[node_a].triangle()];
-  const auto& q = mapped_triangle(b_->nodes[node_b].triangle());
+  const auto& p = a_->triangles[a_->boxes[node_a].triangle()];
+  const auto& q = mapped_triangle(b_->boxes[node_b].triangle());
   return fcl::detail::Intersect<double>::intersect_Triangle(p[0], p[1], p[2], q[0], q[1], q[2]);
+}
+
+NNCD_HOT_INLINE double ObbCollider::sphere_overlap(int ia, int ib) {
+  const ObbHierarchy::Sphere& x = a_->spheres[ia];
+  const ObbHierarchy::Sphere& y = b_->spheres[ib];
+  const double reach = x.radius + y.radius + slack_;
+  return reach * reach - (mapped_centre(ib) - x.centre).squaredNorm();
+}
+
+NNCD_HOT_INLINE void ObbCollider::push_children(std::pair<int, int> first, std::pair<int, int> second,
+                                                TraversalCounts& counts) {
+  // The pair whose spheres overlap more (reach^2 - distance^2, no root
+  // needed for an order) is visited first, pushed last: a query in contact
+  // then reaches a touching pair sooner; a free query opens the same pairs
+  // in another order. Pairs whose spheres are apart are settled here, as
+  // apart() would settle them when popped; the others skip the sphere test
+  // when popped.
+  double o1 = sphere_overlap(first.first, first.second);
+  double o2 = sphere_overlap(second.first, second.second);
+  if (o2 > o1) {
+    std::swap(first, second);
+    std::swap(o1, o2);
+  }
+  for (const auto& [pair, overlap] : {std::pair{second, o2}, std::pair{first, o1}}) {
+    if (overlap < 0.0) {
+      ++counts.sphere_rejects;
+      remember(pair.first, pair.second);
+    } else {
+      stack_.push_back({pair.first, pair.second, true});
+    }
+  }
+}
+
+NNCD_HOT_INLINE bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
+  if (sphere_overlap(ia, ib) < 0.0) {
+    ++counts.sphere_rejects;
+    return true;
+  }
+  return boxes_apart(ia, ib, counts);
+}
+
+NNCD_HOT_INLINE bool ObbCollider::boxes_apart(int ia, int ib, TraversalCounts& counts) {
+  const ObbHierarchy::Box& x = a_->boxes[ia];
+  const ObbHierarchy::Box& y = b_->boxes[ib];
+  const Vec3 gap = mapped_centre(ib) - a_->spheres[ia].centre;
+  // FCL's BVTesting: its box test in a's box frame.
+  ++counts.box_tests;
+  return boxes_disjoint(x.axis, x.extent, mapped_axis(ib), y.extent, gap);
+}
+
+NNCD_HOT_INLINE void ObbCollider::remember(int ia, int ib) {
+  if (!recording_) return;
+  if (next_front_.size() == next_front_.capacity()) {  // never allocate in a query
+    recording_ = false;
+    return;
+  }
+  next_front_.emplace_back(ia, ib);
 }
 
 bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& tb, TraversalCounts& counts) {
@@ -110,7 +170,7 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   r_.noalias() = ta.linear().transpose() * tb.linear();
   t_.noalias() = ta.linear().transpose() * (tb.translation() - ta.translation());
   if (++query_ == 0) {  // the stamps wrapped: forget every mapping
-    std::fill(node_stamp_.begin(), node_stamp_.end(), 0);
+    for (MappedCentre& m : centres_) m.stamp = 0;
     std::fill(triangle_stamp_.begin(), triangle_stamp_.end(), 0);
     query_ = 1;
   }
@@ -124,11 +184,11 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   // Only when this query is close to the last: how far any point of b (within
   // its root sphere) moved in a's frame, against a tenth of a's root radius.
   // Far jumps (uniform samples) leave the front deep for nothing.
-  const ObbHierarchy::Node& rb = b_->nodes[0];
+  const ObbHierarchy::Sphere& rb = b_->spheres[0];
   const double moved = (t_ - last_t_).norm() + (r_ - last_r_).norm() * (rb.centre.norm() + rb.radius);
   last_r_ = r_;
   last_t_ = t_;
-  const bool from_front = !front_.empty() && moved < 0.1 * a_->nodes[0].radius;
+  const bool from_front = !front_.empty() && moved < 0.1 * a_->spheres[0].radius;
   if (from_front) {
     if (apart(0, 0, counts)) {
       front_.assign(1, {0, 0});
@@ -147,8 +207,8 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
       remember(ia, ib);
       continue;
     }
-    const ObbHierarchy::Node& x = a_->nodes[ia];
-    const ObbHierarchy::Node& y = b_->nodes[ib];
+    const ObbHierarchy::Box& x = a_->boxes[ia];
+    const ObbHierarchy::Box& y = b_->boxes[ib];
     if (x.leaf() && y.leaf()) {
       if (triangles_touch(ia, ib, counts)) {
         witness_ = {ia, ib};
@@ -173,62 +233,6 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
     front_.swap(next_front_);
   }
   return false;
-}
-
-double ObbCollider::sphere_overlap(int ia, int ib) {
-  const ObbHierarchy::Node& x = a_->nodes[ia];
-  const ObbHierarchy::Node& y = b_->nodes[ib];
-  const double reach = x.radius + y.radius + slack_;
-  return reach * reach - (mapped_centre(ib) - x.centre).squaredNorm();
-}
-
-void ObbCollider::push_children(std::pair<int, int> first, std::pair<int, int> second, TraversalCounts& counts) {
-  // The pair whose spheres overlap more (reach^2 - distance^2, no root
-  // needed for an order) is visited first, pushed last: a query in contact
-  // then reaches a touching pair sooner; a free query opens the same pairs
-  // in another order. Pairs whose spheres are apart are settled here, as
-  // apart() would settle them when popped; the others skip the sphere test
-  // when popped.
-  double o1 = sphere_overlap(first.first, first.second);
-  double o2 = sphere_overlap(second.first, second.second);
-  if (o2 > o1) {
-    std::swap(first, second);
-    std::swap(o1, o2);
-  }
-  for (const auto& [pair, overlap] : {std::pair{second, o2}, std::pair{first, o1}}) {
-    if (overlap < 0.0) {
-      ++counts.sphere_rejects;
-      remember(pair.first, pair.second);
-    } else {
-      stack_.push_back({pair.first, pair.second, true});
-    }
-  }
-}
-
-bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
-  if (sphere_overlap(ia, ib) < 0.0) {
-    ++counts.sphere_rejects;
-    return true;
-  }
-  return boxes_apart(ia, ib, counts);
-}
-
-bool ObbCollider::boxes_apart(int ia, int ib, TraversalCounts& counts) {
-  const ObbHierarchy::Node& x = a_->nodes[ia];
-  const ObbHierarchy::Node& y = b_->nodes[ib];
-  const Mapped& my = mapped_node(ib);
-  // FCL's BVTesting: its box test in a's box frame.
-  ++counts.box_tests;
-  return boxes_disjoint(x.axis, x.extent, my.axis, y.extent, my.centre - x.centre);
-}
-
-void ObbCollider::remember(int ia, int ib) {
-  if (!recording_) return;
-  if (next_front_.size() == next_front_.capacity()) {  // never allocate in a query
-    recording_ = false;
-    return;
-  }
-  next_front_.emplace_back(ia, ib);
 }
 
 }  // namespace nncd::detail

@@ -46,19 +46,27 @@
 namespace nncd::detail {
 
 /// A bounding-volume hierarchy of oriented boxes, copied from an FCL BVHModel
-/// (fcl_checker.cpp builds it; node 0 is the root, as in FCL).
+/// (fcl_checker.cpp builds it; node 0 is the root, as in FCL). Stored as two
+/// arrays by node: the bounding spheres, which every pair a traversal meets
+/// reads (32 bytes a node, two to a cache line), and the boxes with the
+/// tree's links, which only pairs whose spheres overlap read. On a world of
+/// 40,000 triangles the hierarchy is megabytes; the sphere tests that settle
+/// most pairs then touch a third of the memory one record a node would.
 struct ObbHierarchy {
-  struct Node {
+  struct Sphere {         // about the box's centre, holding the box
+    Vec3 centre;          // FCL's To
+    double radius = 0.0;  // extent.norm()
+  };
+  struct Box {
     Eigen::Matrix3d axis;  // columns: the box's axes, in the model frame
-    Vec3 centre;           // FCL's To
     Vec3 extent;           // half sizes along the axes
     double size = 0.0;     // FCL's OBB::size(): extent.squaredNorm(), the descent rule
-    double radius = 0.0;   // extent.norm(): the sphere about centre holding the box
     int first_child = 0;   // FCL's encoding: >= 0 children first_child, first_child + 1; < 0 leaf of -(t + 1)
     bool leaf() const { return first_child < 0; }
     int triangle() const { return -(first_child + 1); }
   };
-  std::vector<Node> nodes;
+  std::vector<Sphere> spheres;                 // by node
+  std::vector<Box> boxes;                      // by node
   std::vector<std::array<Vec3, 3>> triangles;  // by FCL's primitive id, model frame
   double scale = 1.0;                          // largest coordinate magnitude, for tolerances
 };
@@ -79,16 +87,16 @@ class ObbCollider {
   bool collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& tb, TraversalCounts& counts);
 
  private:
-  struct Mapped {  // a node of b in a's frame
-    Eigen::Matrix3d axis;
+  struct MappedCentre {  // a node of b's centre in a's frame, and when it was mapped
     Vec3 centre;
-    bool axis_mapped;  // axis is this query's (centre is when the stamp says so)
+    std::uint32_t stamp;  // the query that mapped the centre (0: none)
+    bool axis_mapped;     // axes_[i] is this query's too
   };
   static constexpr std::size_t kMaxFront = 4096;  // pairs kept; a larger front is dropped
 
-  const Vec3& mapped_centre(int i);  // the node's centre in a's frame, mapped once per query
-  const Mapped& mapped_node(int i);  // ... and its axes
-  struct Pending {                   // a node pair on the stack
+  const Vec3& mapped_centre(int i);           // the node's centre in a's frame, mapped once per query
+  const Eigen::Matrix3d& mapped_axis(int i);  // ... and its axes (after mapped_centre(i) this query)
+  struct Pending {                            // a node pair on the stack
     int a, b;
     bool spheres_overlap;  // its sphere test passed when it was pushed
   };
@@ -109,10 +117,11 @@ class ObbCollider {
   Vec3 last_t_ = Vec3::Zero();
   double slack_ = 0.0;  // absolute tolerance of the sphere test
   std::uint32_t query_ = 0;
-  std::vector<std::uint32_t> node_stamp_, triangle_stamp_;  // query that mapped it
+  std::vector<MappedCentre> centres_;          // by node of b
+  std::vector<std::uint32_t> triangle_stamp_;  // query that mapped it
   // Written before read (the stamps say when): left uninitialised, so that
   // building a collider on a large world touches no memory it will not use.
-  std::unique_ptr<Mapped[]> nodes_;
+  std::unique_ptr<Eigen::Matrix3d[]> axes_;
   std::unique_ptr<std::array<Vec3, 3>[]> triangles_;
   std::vector<Pending> stack_;
   std::vector<std::pair<int, int>> front_, next_front_;
