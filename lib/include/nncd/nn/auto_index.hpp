@@ -20,15 +20,23 @@
 // insert, nearest, R-NN, from an empty index) on the development machine,
 // and the same tool fits them on any other.
 //
-// While it scans, a space with an SO(3) atom scans with distance_within
-// against the best distance so far (nearest, k-NN) or the radius: the
-// chord of SO(3) then sets most states aside without their acos, which is
-// most of such a distance's cost (space/so3.hpp). Other spaces scan with
-// plain distances, which are as cheap as the bounded ones there.
+// While it scans, a space with an SO(3) atom scans with bounded distances
+// (distance_within against the best distance so far, for nearest and k-NN,
+// or the radius): the chord of SO(3) then sets most states aside without
+// their acos, which is most of such a distance's cost (space/so3.hpp). A
+// product with an SO(3) atom (SE(3), robot powers of it) also bounds every
+// state's distance first, a chunk of states at a time, in vector arithmetic
+// (scan_bounds.hpp), and computes the bounded distance only for the states
+// whose bound does not already put them past the bound: a square root, a
+// division (the part's share of the bound) and a quaternion product saved
+// for most states (NN_Grow: SE(3) 1.7x at n = 1000, SE(3)^6 2.8x). Other
+// spaces scan with plain distances: there the distance is as cheap as its
+// bound (SE(2)^8 within r_n at n = 10^4 went 0.8x with the bounds).
 //
 // Exact: each answer is the active structure's, which is the oracle's, or
-// the oracle's by the same comparisons (a bounded distance is the distance
-// whenever it can matter).
+// the oracle's by the same comparisons (a state is skipped only when it is
+// surely beyond the bound, and a bounded distance is the distance whenever
+// it can matter).
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +51,7 @@
 #include "nncd/nn/k_best.hpp"
 #include "nncd/nn/kd_tree.hpp"
 #include "nncd/nn/linear.hpp"
+#include "nncd/nn/scan_bounds.hpp"
 
 namespace nncd {
 
@@ -69,7 +78,9 @@ class AutoIndex final : public NearestNeighbors {
         options_(options),
         crossover_(auto_crossover(options, space_.dimension())),
         bounded_scan_(has_rotation3(space_)),
-        linear_(space_, store) {}
+        prefilters_(bounded_scan_ && space_.atoms().size() >= 2),
+        linear_(space_, store),
+        bounds_(space_.atoms()) {}
 
   std::string name() const override { return "auto"; }
   std::string structure() const override { return tree_ ? tree_->name() : linear_.name(); }
@@ -78,23 +89,37 @@ class AutoIndex final : public NearestNeighbors {
 
   void build(std::span<const Id> ids) override {
     clear();
-    if (ids.size() >= crossover_)
-      build_tree(ids);
-    else
-      linear_.build(ids);
+    if (ids.size() >= crossover_) return build_tree(ids);
+    linear_.build(ids);
+    if (prefilters_)
+      for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
   }
   void insert(Id id) override {
     if (tree_) return tree_->insert(id);
+    const std::size_t before = linear_.size();
     linear_.insert(id);
+    if (linear_.size() == before) return;  // already indexed
+    if (prefilters_) bounds_.push_back(store()[id]);
     if (linear_.size() >= crossover_) grow_tree();
   }
-  bool remove(Id id) override { return active().remove(id); }
+  bool remove(Id id) override {
+    if (tree_) return tree_->remove(id);
+    const std::size_t slot = linear_.slot_of(id);
+    if (!linear_.remove(id)) return false;
+    if (prefilters_) bounds_.swap_remove(slot);  // the same move as the scan's
+    return true;
+  }
   void clear() override {
     tree_.reset();
     linear_.clear();
+    bounds_.clear();
   }
   std::size_t size() const override { return active().size(); }
   void list(std::vector<Id>& out) const override { active().list(out); }
+
+  /// Below this many states the scan goes without the lower bounds: their
+  /// pass costs more than it saves (NN_Grow at n = 100).
+  static constexpr std::size_t kPrefilterSize = 48;
 
   std::optional<Neighbor> nearest(const double* q) const override {
     if (scans_bounded()) return scan_nearest(q);
@@ -144,48 +169,66 @@ class AutoIndex final : public NearestNeighbors {
       if (atom.kind == AtomKind::kSO3) return true;
     return false;
   }
-  bool scans_bounded() const { return bounded_scan_ && !tree_; }
+  bool scans_bounded() const { return (prefilters_ || bounded_scan_) && !tree_; }
 
-  // The linear scan's answers, by bounded distances (the header).
+  // The linear scan, skipping states surely beyond bound() (the header):
+  // visit(id, d, b) for each state whose bounded distance d against the
+  // bound b was computed. Returns how many were.
+  template <class Bound, class Visit>
+  std::size_t scan(const double* q, Bound&& bound, Visit&& visit) const {
+    const std::span<const Id> ids = linear_.ids();
+    const bool prefilter = prefilters_ && ids.size() >= kPrefilterSize;
+    double lower[ScanBounds::kChunk];
+    std::size_t evaluated = 0;
+    for (std::size_t start = 0; start < ids.size(); start += ScanBounds::kChunk) {
+      const std::size_t n = std::min(ScanBounds::kChunk, ids.size() - start);
+      if (prefilter) bounds_.chunk_bounds(q, start, n, lower);
+      for (std::size_t j = 0; j < n; ++j) {
+        const double b = bound();
+        if (prefilter && bounds_.skips(lower[j], b)) continue;
+        ++evaluated;
+        const Id id = ids[start + j];
+        visit(id, space_.distance_within(q, store()[id], b), b);
+      }
+    }
+    return evaluated;
+  }
+
   std::optional<Neighbor> scan_nearest(const double* q) const {
     std::optional<Neighbor> best;
     double bound = std::numeric_limits<double>::infinity();
-    const std::span<const Id> ids = linear_.ids();
-    for (Id id : ids) {
-      const double d = space_.distance_within(q, store()[id], bound);
-      if (d > bound) continue;
-      const Neighbor n{id, d};
-      if (!best || closer(n, *best)) {
-        best = n;
-        bound = d;
-      }
-    }
-    stats_.dist_evals += ids.size();
+    stats_.dist_evals += scan(
+        q, [&] { return bound; },
+        [&](Id id, double d, double b) {
+          if (d > b) return;
+          const Neighbor n{id, d};
+          if (!best || closer(n, *best)) {
+            best = n;
+            bound = d;
+          }
+        });
     stats_.reported += best.has_value();
     return best;
   }
   void scan_nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const {
     KBest best(k, out);
-    const std::span<const Id> ids = linear_.ids();
     if (k > 0)
-      for (Id id : ids) {
-        const double bound = best.bound();
-        const double d = space_.distance_within(q, store()[id], bound);
-        if (d <= bound) best.offer(id, d);
-      }
+      stats_.dist_evals += scan(
+          q, [&] { return best.bound(); },
+          [&](Id id, double d, double b) {
+            if (d <= b) best.offer(id, d);
+          });
     best.finish();
-    stats_.dist_evals += k > 0 ? ids.size() : 0;
     stats_.reported += out.size();
   }
   void scan_within(const double* q, double r, std::vector<Neighbor>& out) const {
     out.clear();
-    const std::span<const Id> ids = linear_.ids();
-    for (Id id : ids) {
-      const double d = space_.distance_within(q, store()[id], r);
-      if (d <= r) out.push_back({id, d});
-    }
+    stats_.dist_evals += scan(
+        q, [&] { return r; },
+        [&](Id id, double d, double) {
+          if (d <= r) out.push_back({id, d});
+        });
     std::sort(out.begin(), out.end(), closer);
-    stats_.dist_evals += ids.size();
     stats_.reported += out.size();
   }
 
@@ -198,13 +241,16 @@ class AutoIndex final : public NearestNeighbors {
     linear_.list(ids);
     build_tree(ids);
     linear_.clear();
+    bounds_.clear();
   }
 
   S space_;
   AutoOptions options_;
   std::size_t crossover_;
   bool bounded_scan_;  // the space has an SO(3) atom
+  bool prefilters_;    // ... and another atom
   LinearIndex<S> linear_;
+  ScanBounds bounds_;  // the scanned states by coordinate, in linear_'s order
   std::unique_ptr<KdTree<S>> tree_;
 };
 

@@ -91,6 +91,11 @@ class LinearIndex final : public NearestNeighbors {
   const S& space() const { return space_; }
   /// The indexed ids, in scan order.
   std::span<const Id> ids() const { return ids_; }
+  /// Where `id` is in ids(), or ids().size() when it is not indexed. remove()
+  /// moves the last id into the removed one's place.
+  std::size_t slot_of(Id id) const {
+    return id < position_.size() && position_[id] != kAbsent ? position_[id] : ids_.size();
+  }
 
  private:
   static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);

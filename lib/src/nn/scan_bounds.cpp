@@ -1,0 +1,138 @@
+#include "nncd/nn/scan_bounds.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace nncd {
+
+namespace scan_kernels {
+
+constexpr std::size_t kScanChunk = ScanBounds::kChunk;
+using Columns = const std::vector<double>*;  // an atom's first column; the others follow
+
+// Each kernel adds one atom's bound for states [start, start + n) to
+// out[0, n) (first: stores it), reading the atom's columns from `cols`. Written as plain
+// loops over contiguous columns, which GCC vectorises; each is compiled
+// twice, for baseline x86-64 (SSE2) and for AVX2, and the loader picks.
+#define NNCD_SCAN_KERNEL __attribute__((target_clones("avx2", "default")))
+
+NNCD_SCAN_KERNEL void euclidean_l2(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                   std::size_t n, bool first, double* __restrict out) {
+  double squares[kScanChunk];
+  for (std::size_t j = 0; j < n; ++j) squares[j] = 0.0;
+  for (int c = 0; c < dim; ++c) {
+    const double* __restrict col = cols[c].data() + start;
+    const double qc = q[c];
+    for (std::size_t j = 0; j < n; ++j) {
+      const double diff = col[j] - qc;
+      squares[j] += diff * diff;
+    }
+  }
+  if (first)
+    for (std::size_t j = 0; j < n; ++j) out[j] = weight * std::sqrt(squares[j]);
+  else
+    for (std::size_t j = 0; j < n; ++j) out[j] += weight * std::sqrt(squares[j]);
+}
+
+NNCD_SCAN_KERNEL void euclidean_l1(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                   std::size_t n, bool first, double* __restrict out) {
+  double sums[kScanChunk];
+  for (std::size_t j = 0; j < n; ++j) sums[j] = 0.0;
+  for (int c = 0; c < dim; ++c) {
+    const double* __restrict col = cols[c].data() + start;
+    const double qc = q[c];
+    for (std::size_t j = 0; j < n; ++j) sums[j] += std::abs(col[j] - qc);
+  }
+  for (std::size_t j = 0; j < n; ++j) out[j] = (first ? 0.0 : out[j]) + weight * sums[j];
+}
+
+NNCD_SCAN_KERNEL void so2(Columns cols, std::size_t start, const double* q, double weight, std::size_t n, bool first,
+                          double* __restrict out) {
+  const double* __restrict col = cols[0].data() + start;
+  const double qc = q[0];
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double diff = std::abs(col[j] - qc);
+    const double d = diff > std::numbers::pi ? kTwoPi - diff : diff;
+    out[j] = (first ? 0.0 : out[j]) + weight * d;
+  }
+}
+
+// The chord 2 sin(theta / 2) = sqrt(2 (1 - cos theta)) <= theta, with
+// cos theta = |q1.q2| as SO3::distance() takes it (clamped to 1).
+NNCD_SCAN_KERNEL void so3_chord(Columns cols, std::size_t start, const double* q, double weight, std::size_t n,
+                                bool first, double* __restrict out) {
+  const double* __restrict x = cols[0].data() + start;
+  const double* __restrict y = cols[1].data() + start;
+  const double* __restrict z = cols[2].data() + start;
+  const double* __restrict w = cols[3].data() + start;
+  const double qx = q[0], qy = q[1], qz = q[2], qw = q[3];
+  for (std::size_t j = 0; j < n; ++j) {
+    const double cosine = std::min(1.0, std::abs(x[j] * qx + y[j] * qy + z[j] * qz + w[j] * qw));
+    out[j] = (first ? 0.0 : out[j]) + weight * std::sqrt(2.0 * (1.0 - cosine));
+  }
+}
+
+#undef NNCD_SCAN_KERNEL
+
+}  // namespace scan_kernels
+
+ScanBounds::ScanBounds(std::vector<Atom> atoms) : atoms_(std::move(atoms)) {
+  columns_.resize(static_cast<std::size_t>(state_size_of(atoms_)));
+  for (const Atom& atom : atoms_)
+    // acos and the chord agree to ~1e-8 only: near theta = 0 a rounding of
+    // 1e-16 in the cosine moves the chord by up to sqrt(2e-16) rad.
+    if (atom.kind == AtomKind::kSO3) absolute_slack_ += atom.weight * 1e-7;
+}
+
+void ScanBounds::push_back(const double* state) {
+  for (std::size_t c = 0; c < columns_.size(); ++c) columns_[c].push_back(state[c]);
+  ++size_;
+}
+
+void ScanBounds::swap_remove(std::size_t slot) {
+  if (slot >= size_) throw std::out_of_range("ScanBounds::swap_remove: no such slot");
+  for (std::vector<double>& column : columns_) {
+    column[slot] = column.back();
+    column.pop_back();
+  }
+  --size_;
+}
+
+void ScanBounds::clear() {
+  for (std::vector<double>& column : columns_) column.clear();
+  size_ = 0;
+}
+
+void ScanBounds::chunk_bounds(const double* q, std::size_t start, std::size_t n, double* out) const {
+  bool first = true;
+  for (const Atom& atom : atoms_) {
+    const scan_kernels::Columns cols = columns_.data() + atom.offset;
+    const double* qa = q + atom.offset;
+    switch (atom.kind) {
+      case AtomKind::kEuclideanL2:
+        scan_kernels::euclidean_l2(cols, atom.dim, start, qa, atom.weight, n, first, out);
+        break;
+      case AtomKind::kEuclideanL1:
+        scan_kernels::euclidean_l1(cols, atom.dim, start, qa, atom.weight, n, first, out);
+        break;
+      case AtomKind::kSO2:
+        scan_kernels::so2(cols, start, qa, atom.weight, n, first, out);
+        break;
+      case AtomKind::kSO3:
+        scan_kernels::so3_chord(cols, start, qa, atom.weight, n, first, out);
+        break;
+    }
+    first = false;
+  }
+  if (first) std::fill(out, out + n, 0.0);  // no atoms: no bound
+}
+
+void ScanBounds::lower_bounds(const double* q, double* out) const {
+  for (std::size_t start = 0; start < size_; start += kChunk)
+    chunk_bounds(q, start, std::min(kChunk, size_ - start), out + start);
+}
+
+}  // namespace nncd
