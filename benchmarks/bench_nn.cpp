@@ -30,7 +30,10 @@ const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"},
 NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data) {
   static std::string key;
   static std::unique_ptr<NearestNeighbors> index;
-  const std::string wanted = backend + "/" + data.spec_text + "/" + std::to_string(data.n);
+  // The data set's generation, not its name: a set rebuilt for the same
+  // (space, n) is a new object, and an index over the old one would read
+  // freed states (nn_data.hpp).
+  const std::string wanted = backend + "#" + std::to_string(data.generation);
   if (key != wanted || !index) {
     index.reset();
     index = make_bench_index(backend, data);

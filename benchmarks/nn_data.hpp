@@ -1,9 +1,13 @@
 #pragma once
 // Data sets for the NN benchmarks: n uniform states of a space and a pool of
 // query states, built once per (space, n) and kept while the benchmarks of
-// that group run (they are registered grouped, so only one group lives at a
-// time), plus the r_n and k_n the planners would use.
+// that group run, plus the r_n and k_n the planners would use. One data set
+// lives at a time (they are registered grouped); under random interleaving
+// the groups alternate and a set is built again each time its group comes
+// back, as a new object: whatever keeps a reference into a set keys it by
+// its `generation`, never by (space, n) alone.
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -26,6 +30,7 @@ struct NnDataset {
   std::vector<Id> ids;
   double r_n = 0.0;
   long long k_n = 0;
+  std::uint64_t generation = 0;  // distinct for every set built in the process
 };
 
 /// A seed from a name (FNV-1a): std::hash is not the same everywhere.
@@ -37,6 +42,7 @@ inline std::uint64_t seed_of(const std::string& text, std::uint64_t salt) {
 
 inline const NnDataset& nn_dataset(const std::string& spec_text, int n) {
   static std::unique_ptr<NnDataset> current;
+  static std::uint64_t built = 0;
   if (current && current->spec_text == spec_text && current->n == n) return *current;
   current.reset();  // free the previous group first
   auto d = std::make_unique<NnDataset>();
@@ -44,6 +50,7 @@ inline const NnDataset& nn_dataset(const std::string& spec_text, int n) {
   d->spec = parse_space_spec(spec_text);
   d->atoms = d->spec.atoms();
   d->n = n;
+  d->generation = ++built;
   with_space(d->spec, [&](const auto& space) {
     Rng rng(seed_of(spec_text, static_cast<std::uint64_t>(n)));
     std::vector<double> x(space.state_size());
