@@ -12,40 +12,39 @@ namespace scan_kernels {
 constexpr std::size_t kScanChunk = ScanBounds::kChunk;
 using Columns = const std::vector<double>*;  // an atom's first column; the others follow
 
-// Each kernel adds one atom's bound for states [start, start + n) to
-// out[0, n) (first: stores it), reading the atom's columns from `cols`. Written as plain
-// loops over contiguous columns, which GCC vectorises; each is compiled
-// twice, for baseline x86-64 (SSE2) and for AVX2, and the loader picks.
+// Each kernel adds one atom's bound for states [start, start + n) to out[0,
+// n) (first: stores it), reading the atom's columns from `cols`. Written as
+// plain loops over contiguous columns, which GCC vectorises; each is
+// compiled twice, for baseline x86-64 (SSE2) and for AVX2, and the loader
+// picks.
 #define NNCD_SCAN_KERNEL __attribute__((target_clones("avx2", "default")))
 
-NNCD_SCAN_KERNEL void euclidean_l2(Columns cols, int dim, std::size_t start, const double* q, double weight,
-                                   std::size_t n, bool first, double* __restrict out) {
-  double squares[kScanChunk];
-  for (std::size_t j = 0; j < n; ++j) squares[j] = 0.0;
-  for (int c = 0; c < dim; ++c) {
-    const double* __restrict col = cols[c].data() + start;
-    const double qc = q[c];
-    for (std::size_t j = 0; j < n; ++j) {
-      const double diff = col[j] - qc;
-      squares[j] += diff * diff;
-    }
-  }
-  if (first)
-    for (std::size_t j = 0; j < n; ++j) out[j] = weight * std::sqrt(squares[j]);
-  else
-    for (std::size_t j = 0; j < n; ++j) out[j] += weight * std::sqrt(squares[j]);
-}
-
-NNCD_SCAN_KERNEL void euclidean_l1(Columns cols, int dim, std::size_t start, const double* q, double weight,
-                                   std::size_t n, bool first, double* __restrict out) {
+// A Euclidean block, L2 or L1: inlined into each kernel below, and so
+// compiled for its target.
+template <bool kL1>
+[[gnu::always_inline]] inline void euclidean(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                             std::size_t n, bool first, double* __restrict out) {
   double sums[kScanChunk];
   for (std::size_t j = 0; j < n; ++j) sums[j] = 0.0;
   for (int c = 0; c < dim; ++c) {
     const double* __restrict col = cols[c].data() + start;
     const double qc = q[c];
-    for (std::size_t j = 0; j < n; ++j) sums[j] += std::abs(col[j] - qc);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double diff = col[j] - qc;
+      sums[j] += kL1 ? std::abs(diff) : diff * diff;
+    }
   }
-  for (std::size_t j = 0; j < n; ++j) out[j] = (first ? 0.0 : out[j]) + weight * sums[j];
+  for (std::size_t j = 0; j < n; ++j) out[j] = (first ? 0.0 : out[j]) + weight * (kL1 ? sums[j] : std::sqrt(sums[j]));
+}
+
+NNCD_SCAN_KERNEL void euclidean_l2(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                   std::size_t n, bool first, double* __restrict out) {
+  euclidean<false>(cols, dim, start, q, weight, n, first, out);
+}
+
+NNCD_SCAN_KERNEL void euclidean_l1(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                   std::size_t n, bool first, double* __restrict out) {
+  euclidean<true>(cols, dim, start, q, weight, n, first, out);
 }
 
 NNCD_SCAN_KERNEL void so2(Columns cols, std::size_t start, const double* q, double weight, std::size_t n, bool first,
