@@ -9,7 +9,6 @@ namespace nncd {
 
 namespace scan_kernels {
 
-constexpr std::size_t kScanChunk = ScanBounds::kChunk;
 using Columns = const std::vector<double>*;  // an atom's first column; the others follow
 
 // Each kernel adds one atom's bound for states [start, start + n) to out[0,
@@ -24,7 +23,7 @@ using Columns = const std::vector<double>*;  // an atom's first column; the othe
 template <bool kL1>
 [[gnu::always_inline]] inline void euclidean(Columns cols, int dim, std::size_t start, const double* q, double weight,
                                              std::size_t n, bool first, double* __restrict out) {
-  double sums[kScanChunk];
+  double sums[ScanBounds::kChunk];
   for (std::size_t j = 0; j < n; ++j) sums[j] = 0.0;
   for (int c = 0; c < dim; ++c) {
     const double* __restrict col = cols[c].data() + start;

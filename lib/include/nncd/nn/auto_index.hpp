@@ -169,7 +169,7 @@ class AutoIndex final : public NearestNeighbors {
       if (atom.kind == AtomKind::kSO3) return true;
     return false;
   }
-  bool scans_bounded() const { return (prefilters_ || bounded_scan_) && !tree_; }
+  bool scans_bounded() const { return bounded_scan_ && !tree_; }  // prefilters_ implies bounded_scan_
 
   // The linear scan, skipping states surely beyond bound() (the header):
   // visit(id, d, b) for each state whose bounded distance d against the
