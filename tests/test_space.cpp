@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 
@@ -242,6 +244,70 @@ TEST(SO2, WrapAngle) {
     EXPECT_LT(w, kPi);
     EXPECT_NEAR(std::remainder(w - x, 2 * kPi), 0.0, 1e-9);
   }
+}
+
+// Trees prune by these bounds: a box holding some states is never nearer
+// than any of them, and two boxes never nearer than any pair across them.
+TYPED_TEST(SpaceProperties, BoxBoundsAreLowerBounds) {
+  const auto& s = this->space;
+  const int size = s.state_size(), group = 5;
+  auto box_of = [&](int first, std::vector<double>& lo, std::vector<double>& hi) {
+    lo.assign(this->state(first), this->state(first) + size);
+    hi = lo;
+    for (int j = first + 1; j < first + group; ++j)
+      for (int c = 0; c < size; ++c) {
+        lo[c] = std::min(lo[c], this->state(j)[c]);
+        hi[c] = std::max(hi[c], this->state(j)[c]);
+      }
+  };
+  std::vector<double> lo, hi, lo2, hi2;
+  int pruned = 0;
+  for (int first = 0; first + 2 * group <= this->n; first += 2 * group) {
+    box_of(first, lo, hi);
+    box_of(first + group, lo2, hi2);
+    const double between = s.box_box_lower_bound(lo.data(), hi.data(), lo2.data(), hi2.data());
+    for (int i = 0; i < this->n; ++i) {
+      const double bound = s.box_lower_bound(this->state(i), lo.data(), hi.data());
+      pruned += bound > 0.0;
+      for (int j = first; j < first + group; ++j) {
+        EXPECT_LE(bound, s.distance(this->state(i), this->state(j))) << "state " << i << ", box at " << first;
+        EXPECT_LE(between, s.distance(this->state(j), this->state(j + group))) << "boxes at " << first;
+      }
+    }
+  }
+  EXPECT_GT(pruned, this->n);  // the bounds are not all zero
+}
+
+// SO(3)'s squared-chord key decides "past the bound" as the exact arc does,
+// and box_lower_bound's series stays within 0.1% of that arc.
+TEST(SO3, BoxKeyAgreesWithTheArcBound) {
+  SO3 s;
+  const std::vector<double> q = test::sample_states(s, 400, 11);
+  int checked = 0;
+  for (int i = 0; i + 3 < 400; i += 4) {
+    double lo[4], hi[4];
+    for (int c = 0; c < 4; ++c) {
+      lo[c] = std::min(q[4 * i + c], q[4 * i + 4 + c]);
+      hi[c] = std::max(q[4 * i + c], q[4 * i + 4 + c]);
+    }
+    for (int j = 0; j < 400; ++j) {
+      const double* x = q.data() + 4 * j;
+      const double key = s.box_lower_key(x, lo, hi);
+      const double arc = 2.0 * std::asin(std::min(1.0, 0.5 * std::sqrt(key))) - 5e-8;
+      const double series = s.box_lower_bound(x, lo, hi);
+      EXPECT_LE(series, std::max(0.0, arc) + 1e-15);
+      if (key <= 1.0) {
+        EXPECT_GE(series, arc * (1.0 - 1e-3) - 1e-15);
+      }
+      if (arc <= 1e-6) continue;
+      for (double b : {arc * (1 - 1e-6), arc * (1 + 1e-6)}) {
+        EXPECT_EQ(key > SO3::lower_key_limit(b), arc > b) << "key " << key << ", bound " << b;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_EQ(SO3::lower_key_limit(std::numbers::pi), std::numeric_limits<double>::infinity());
 }
 
 TEST(SO3, AntipodalQuaternionsAreOneRotation) {

@@ -205,13 +205,29 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
       return;
     }
     if (tight_) {
-      const double bl = space_.box_lower_bound(c.q, lo(n.left), hi(n.left));
-      const double br = space_.box_lower_bound(c.q, lo(n.right), hi(n.right));
+      // A space with a monotone key of its box bound (SO(3)'s squared chord)
+      // compares keys, with the bound's key cached while the bound holds.
+      double bl, br;
+      auto past = [&](double b) {
+        if constexpr (kd_tree_detail::HasBoxKey<S>) {
+          const double now = bound();
+          if (now != c.key_of) c.key_of = now, c.key_limit = S::lower_key_limit(now);
+          return b > c.key_limit;
+        }
+        return b > bound();
+      };
+      if constexpr (kd_tree_detail::HasBoxKey<S>) {
+        bl = space_.box_lower_key(c.q, lo(n.left), hi(n.left));
+        br = space_.box_lower_key(c.q, lo(n.right), hi(n.right));
+      } else {
+        bl = space_.box_lower_bound(c.q, lo(n.left), hi(n.left));
+        br = space_.box_lower_bound(c.q, lo(n.right), hi(n.right));
+      }
       const bool left_first = bl <= br;
       const double b1 = left_first ? bl : br, b2 = left_first ? br : bl;
-      if (b1 > bound()) return;
+      if (past(b1)) return;
       descend(left_first ? n.left : n.right, b1, c, bound, scan);
-      if (b2 > bound()) return;
+      if (past(b2)) return;
       descend(left_first ? n.right : n.left, b2, c, bound, scan);
       return;
     }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <limits>
 #include <numbers>
@@ -278,14 +279,26 @@ class SplitTree {
 /// the gap from q (and from -q, for SO(3) coordinates) to the cell, per
 /// atom the accumulated gaps and its weighted bound; and, for SO(2)
 /// coordinates, the cell's arc.
+/// A space whose box_lower_bound is a monotone function of a cheaper key:
+/// box_lower_key(q, lo, hi) > lower_key_limit(b) exactly when the bound is
+/// past b (see SO3).
+template <class S>
+concept HasBoxKey = requires(const S& s, const double* p, double b) {
+  { s.box_lower_key(p, p, p) } -> std::convertible_to<double>;
+  { S::lower_key_limit(b) } -> std::convertible_to<double>;
+};
+
 struct Cursor {
   const double* q = nullptr;
   std::vector<double> gap_plus, gap_minus, so2_lo, so2_hi;
   std::vector<double> acc_plus, acc_minus, part;
+  // The pruning bound whose key key_limit holds (NaN: none yet).
+  double key_of = std::numeric_limits<double>::quiet_NaN(), key_limit = 0.0;
 
   /// The root cell for `query`: no gaps, every arc the whole circle.
   void reset(const double* query, int dim, std::size_t atoms) {
     q = query;
+    key_of = std::numeric_limits<double>::quiet_NaN();
     gap_plus.assign(dim, 0.0);
     gap_minus.assign(dim, 0.0);
     so2_lo.assign(dim, -std::numbers::pi);

@@ -77,12 +77,33 @@ class SO3 {
   /// acos|q.p| is the shorter of the arcs to p and to -p, so the Euclidean
   /// distances from q and from -q to the box bound it from below.
   double box_lower_bound(const double* q, const double* lo, const double* hi) const {
+    return chord_to_arc(std::sqrt(box_lower_key(q, lo, hi)));
+  }
+
+  /// box_lower_bound before its asin: the squared chord from q or -q to the
+  /// box. A tree compares it with lower_key_limit(bound) and so takes no
+  /// asin per node. The gaps are max() chains, not branches: q against a
+  /// box's faces is a coin toss the branch predictor keeps losing.
+  double box_lower_key(const double* q, const double* lo, const double* hi) const {
     double plus = 0.0, minus = 0.0;
     for (int i = 0; i < 4; ++i) {
-      plus += square(gap(q[i], lo[i], hi[i]));
-      minus += square(gap(-q[i], lo[i], hi[i]));
+      const double p = std::max(std::max(lo[i] - q[i], q[i] - hi[i]), 0.0);
+      const double m = std::max(std::max(lo[i] + q[i], -q[i] - hi[i]), 0.0);
+      plus += p * p;
+      minus += m * m;
     }
-    return chord_to_arc(std::sqrt(std::min(plus, minus)));
+    return std::min(plus, minus);
+  }
+
+  /// The largest key whose exact arc bound, 2 asin(c / 2) - slack, is at
+  /// most `bound`: that holds <=> c <= 2 sin((b + slack) / 2) while the
+  /// half-angle is below pi / 2; beyond it no box is ever past the bound.
+  /// (box_lower_bound's series is looser, so the key prunes at least as much.)
+  static double lower_key_limit(double bound) {
+    const double half = 0.5 * (bound + kAcosSlack);
+    if (!(half < std::numbers::pi / 2.0)) return std::numeric_limits<double>::infinity();
+    const double chord = 2.0 * std::sin(half);
+    return chord * chord;
   }
 
   /// Lower bound between two boxes of quaternions: the same argument, with
@@ -113,8 +134,12 @@ class SO3 {
   // computed distance by up to ~2e-8. Bounds give that much away, so that no
   // tree ever prunes a state whose *computed* distance would have won.
   static constexpr double kAcosSlack = 5e-8;
+  // 2 asin(chord / 2) from below by its series cut after x^5 (every term of
+  // asin's series is positive): within 0.1% up to a chord of 1, and no libm
+  // call in the trees' per-node bounds of product spaces.
   static double chord_to_arc(double chord) {
-    return std::max(0.0, 2.0 * std::asin(std::min(1.0, 0.5 * chord)) - kAcosSlack);
+    const double x = std::min(1.0, 0.5 * chord), x2 = x * x;
+    return std::max(0.0, 2.0 * x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0))) - kAcosSlack);
   }
 };
 
