@@ -11,6 +11,7 @@
 #include "nn_oracle.hpp"
 #include "nncd/core/rng.hpp"
 #include "nncd/nn/auto_index.hpp"
+#include "nncd/nn/linear.hpp"
 #include "nncd/nn/scan_bounds.hpp"
 #include "nncd/space/euclidean.hpp"
 #include "nncd/space/se3.hpp"
@@ -159,6 +160,22 @@ TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
   // State 0 is scanned first, at distance 0: every other state's bound then
   // sets it aside without its distance.
   EXPECT_EQ(index.stats().dist_evals, 1u);
+  // The self-join: every pair within the whole extent, only a few within a
+  // small radius, and the same pairs as the plain scan's.
+  std::vector<NeighborPair> pairs, plain;
+  const std::size_t every_pair = n * (n - 1) / 2;
+  index.reset_stats();
+  index.all_pairs_within(2.0 * space.extent(), pairs);
+  EXPECT_EQ(pairs.size(), every_pair);
+  EXPECT_EQ(index.stats().dist_evals, every_pair);
+  const double r = 0.3 * space.extent();
+  index.reset_stats();
+  index.all_pairs_within(r, pairs);
+  LinearIndex<SE3> linear(space, store);
+  for (Id id = 0; id < n; ++id) linear.insert(id);
+  linear.all_pairs_within(r, plain);
+  EXPECT_EQ(pairs, plain);
+  EXPECT_LT(index.stats().dist_evals, every_pair / 2);
 }
 
 }  // namespace
