@@ -134,7 +134,7 @@ class AutoIndex final : public NearestNeighbors {
     answer([&](const auto& index) { index.within(q, r, out); });
   }
   void all_pairs_within(double r, std::vector<NeighborPair>& out) const override {
-    if (scans_bounded() && prefilters_ && linear_.size() >= kPrefilterSize) return scan_all_pairs(r, out);
+    if (prefilters_ && !tree_) return scan_all_pairs(r, out);
     answer([&](const auto& index) { index.all_pairs_within(r, out); });
   }
 
@@ -175,13 +175,14 @@ class AutoIndex final : public NearestNeighbors {
   // The linear scan, skipping states surely beyond bound() (the header):
   // visit(id, d, b) for each state whose bounded distance d against the
   // bound b was computed. Returns how many were.
+  // `first`: the scan starts at that slot (the self-join's later states).
   template <class Bound, class Visit>
-  std::size_t scan(const double* q, Bound&& bound, Visit&& visit) const {
+  std::size_t scan(const double* q, Bound&& bound, Visit&& visit, std::size_t first = 0) const {
     const std::span<const Id> ids = linear_.ids();
     const bool prefilter = prefilters_ && ids.size() >= kPrefilterSize;
     double lower[ScanBounds::kChunk];
     std::size_t evaluated = 0;
-    for (std::size_t start = 0; start < ids.size(); start += ScanBounds::kChunk) {
+    for (std::size_t start = first; start < ids.size(); start += ScanBounds::kChunk) {
       const std::size_t n = std::min(ScanBounds::kChunk, ids.size() - start);
       if (prefilter) bounds_.chunk_bounds(q, start, n, lower);
       for (std::size_t j = 0; j < n; ++j) {
@@ -233,34 +234,24 @@ class AutoIndex final : public NearestNeighbors {
     stats_.reported += out.size();
   }
 
-  // LinearIndex's self-join with the scan's bounds: each state bounds its
-  // distance to every later one a chunk at a time, and only the pairs the
-  // bound leaves within r get their exact distance. The same pairs, in the
-  // same order, as the plain self-join (distance_within is the distance up
-  // to its bound). Only where the scans prefilter: on Euclidean and SO(2)
-  // products the plain join is as fast (R^9-R^32 0.96-1.16x) or faster
-  // (SE(2)^8 0.87x), since their bound is the distance itself.
+  // LinearIndex's self-join through scan(): each state against every later
+  // one, so only the pairs the bounds leave within r get their exact
+  // distance. The same pairs, in the same order, as the plain self-join
+  // (distance_within is the distance up to its bound). Only where the scans
+  // prefilter: on Euclidean and SO(2) products the plain join is as fast
+  // (R^9-R^32 0.96-1.16x) or faster (SE(2)^8 0.87x), since their bound is
+  // the distance itself.
   void scan_all_pairs(double r, std::vector<NeighborPair>& out) const {
     out.clear();
     const std::span<const Id> ids = linear_.ids();
-    double lower[ScanBounds::kChunk];
-    std::size_t evaluated = 0;
-    for (std::size_t a = 0; a < ids.size(); ++a) {
-      const double* qa = store()[ids[a]];
-      for (std::size_t start = a + 1; start < ids.size(); start += ScanBounds::kChunk) {
-        const std::size_t n = std::min(ScanBounds::kChunk, ids.size() - start);
-        bounds_.chunk_bounds(qa, start, n, lower);
-        for (std::size_t j = 0; j < n; ++j) {
-          if (bounds_.skips(lower[j], r)) continue;
-          ++evaluated;
-          const Id b = ids[start + j];
-          const double d = space_.distance_within(qa, store()[b], r);
-          if (d <= r) out.push_back({std::min(ids[a], b), std::max(ids[a], b), d});
-        }
-      }
-    }
+    for (std::size_t a = 0; a < ids.size(); ++a)
+      stats_.dist_evals += scan(
+          store()[ids[a]], [r] { return r; },
+          [&](Id b, double d, double) {
+            if (d <= r) out.push_back({std::min(ids[a], b), std::max(ids[a], b), d});
+          },
+          a + 1);
     std::sort(out.begin(), out.end(), pair_before);
-    stats_.dist_evals += evaluated;
     stats_.reported += out.size();
   }
 

@@ -194,6 +194,21 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
     return bounds_.bound(a, acc_plus, acc_minus);
   }
 
+  // Tight boxes compare a monotone key of each child's box bound with the
+  // key of the pruning bound: SO(3)'s squared chord (no asin per node; the
+  // bound's key is cached while the bound holds), else the bound itself.
+  double box_key(const double* q, int node) const {
+    if constexpr (kd_tree_detail::HasBoxKey<S>) return space_.box_lower_key(q, lo(node), hi(node));
+    return space_.box_lower_bound(q, lo(node), hi(node));
+  }
+  double key_limit(Cursor& c, double bound) const {
+    if constexpr (kd_tree_detail::HasBoxKey<S>) {
+      if (bound != c.key_of) c.key_of = bound, c.key_limit = S::lower_key_limit(bound);
+      return c.key_limit;
+    }
+    return bound;
+  }
+
   // Depth-first, nearer child first; `bound()` is the current pruning radius
   // (the k-th best so far, or r), `scan(leaf)` handles a leaf.
   template <class Bound, class Scan>
@@ -205,29 +220,12 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
       return;
     }
     if (tight_) {
-      // A space with a monotone key of its box bound (SO(3)'s squared chord)
-      // compares keys, with the bound's key cached while the bound holds.
-      double bl, br;
-      auto past = [&](double b) {
-        if constexpr (kd_tree_detail::HasBoxKey<S>) {
-          const double now = bound();
-          if (now != c.key_of) c.key_of = now, c.key_limit = S::lower_key_limit(now);
-          return b > c.key_limit;
-        }
-        return b > bound();
-      };
-      if constexpr (kd_tree_detail::HasBoxKey<S>) {
-        bl = space_.box_lower_key(c.q, lo(n.left), hi(n.left));
-        br = space_.box_lower_key(c.q, lo(n.right), hi(n.right));
-      } else {
-        bl = space_.box_lower_bound(c.q, lo(n.left), hi(n.left));
-        br = space_.box_lower_bound(c.q, lo(n.right), hi(n.right));
-      }
+      const double bl = box_key(c.q, n.left), br = box_key(c.q, n.right);
       const bool left_first = bl <= br;
       const double b1 = left_first ? bl : br, b2 = left_first ? br : bl;
-      if (past(b1)) return;
+      if (b1 > key_limit(c, bound())) return;
       descend(left_first ? n.left : n.right, b1, c, bound, scan);
-      if (past(b2)) return;
+      if (b2 > key_limit(c, bound())) return;
       descend(left_first ? n.right : n.left, b2, c, bound, scan);
       return;
     }

@@ -275,10 +275,6 @@ class SplitTree {
   int root_ = kNone;
 };
 
-/// The running lower bound of a query to the current cell: per coordinate
-/// the gap from q (and from -q, for SO(3) coordinates) to the cell, per
-/// atom the accumulated gaps and its weighted bound; and, for SO(2)
-/// coordinates, the cell's arc.
 /// A space whose box_lower_bound is a monotone function of a cheaper key:
 /// box_lower_key(q, lo, hi) > lower_key_limit(b) exactly when the bound is
 /// past b (see SO3).
@@ -288,6 +284,10 @@ concept HasBoxKey = requires(const S& s, const double* p, double b) {
   { S::lower_key_limit(b) } -> std::convertible_to<double>;
 };
 
+/// The running lower bound of a query to the current cell: per coordinate
+/// the gap from q (and from -q, for SO(3) coordinates) to the cell, per
+/// atom the accumulated gaps and its weighted bound; and, for SO(2)
+/// coordinates, the cell's arc.
 struct Cursor {
   const double* q = nullptr;
   std::vector<double> gap_plus, gap_minus, so2_lo, so2_hi;
