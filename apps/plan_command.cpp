@@ -130,18 +130,18 @@ CheckerOptions planned_checker_options(const PlanArgs& args, const std::string& 
 int run_plan_on_ompl(const PlanArgs& args, std::ostream& out) {
   const auto refuse = [](const std::string& what) { throw InputError("--stack ompl: " + what); };
   if (args.step) refuse("OMPL's motion validator divides motions at a resolution: give --res, not --step");
-  if (args.eta_given) refuse("--eta is nncd's Eq. 1 factor; OMPL's planners use their own constants");
   if (!args.new_state_check.empty()) refuse("OMPL's motion validator checks the new state in the motion (in-motion)");
   if (!args.neighborhoods.empty()) refuse("OMPL's roadmap planners query one neighbourhood per vertex");
   if (!args.nn_options.empty()) refuse("--nn-option is not passed to OMPL's adapter; name the backend with --nn");
-  if (args.connect_given && args.connect != "knn" && args.connect != "rnn")
-    refuse("--connect " + args.connect + " is nncd's; OMPL's planners take knn or rnn");
+  if (args.connect_given && args.connect != "knn" && args.connect != "rnn" && args.connect != "rnn-heuristic")
+    refuse("--connect " + args.connect + " is nncd's; OMPL's planners take knn, rnn or rnn-heuristic");
   const long long n = args.iterations ? *args.iterations : args.n;
   if (n < 1) throw InputError("--n: expected a positive number, got " + std::to_string(n));
   OmplStackRequest request;
   request.planner = args.planner;
   request.n = static_cast<std::size_t>(n);
-  request.k_nearest = !args.connect_given || args.connect == "knn";  // OMPL's default: K-NN
+  if (args.connect_given) request.connection = parse_connection(args.connect);  // else OMPL's default: K-NN
+  if (args.eta_given) request.eta = args.eta;
   if (args.nn_given) {
     (void)nn_backends().at(args.nn);  // a known name, or the registry's error
     request.nncd_backend = args.nn;
@@ -313,7 +313,10 @@ void add_plan_command(CLI::App& parent, std::ostream& out, int& exit_code) {
       "iterations of a tree planner (the same as --n for it)");
   cmd->add_option_function<std::string>(
       "--connect", [args](const std::string& v) { args->connect = v, args->connect_given = true; },
-      "connection scheme (default " + args->connect + "; on the OMPL stack knn, OMPL's):\n" + connections().help());
+      "connection scheme (default " + args->connect +
+          "; on the OMPL stack knn, OMPL's; rnn there is OMPL's own radius on RRTstar and FMT, Eq. 1's on "
+          "PRMstar and LazyPRMstar, which also take rnn-heuristic):\n" +
+          connections().help());
   cmd->add_option_function<double>(
          "--eta", [args](double v) { args->eta = v, args->eta_given = true; }, "the tuning factor of Eq. 1 (default 1)")
       ->check(CLI::PositiveNumber);

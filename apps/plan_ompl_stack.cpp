@@ -51,7 +51,7 @@ void seed_ompl(std::uint64_t seed) {
 }
 
 OmplStackSettings settings_of(const OmplStackRequest& request) {
-  return {request.n, request.k_nearest, request.range, request.nncd_backend};
+  return {request.n, request.connection, request.eta, request.range, request.nncd_backend};
 }
 
 }  // namespace
@@ -114,12 +114,21 @@ nlohmann::ordered_json plan_on_ompl_stack(const Problem& problem, std::shared_pt
   json["solved"] = solved;
   json["cost"] = solved ? nlohmann::json(cost) : nlohmann::json(nullptr);
   json["path"] = path;
-  json["connect"] = request.k_nearest ? "knn" : "rnn";
+  json["connect"] = connection_name(request.connection);
+  if (const std::string radius = ompl_stack_radius(entry, settings_of(request)); !radius.empty()) {
+    json["radius_rule"] = radius;  // eq1: nncd's rule (ompl/radius_connection.hpp); ompl: the planner's own
+    if (radius == "eq1") json["eta"] = request.eta.value_or(1.0);
+  }
   if (entry.tree) json["new_state_check"] = "in-motion";  // DiscreteMotionValidator checks it in checkMotion
   json["nn_backend"] = request.nncd_backend.empty() ? "ompl_gnat" : request.nncd_backend;
   json["nn_structure"] = profiler.nn_backend();
   json["checker"] = request.checker_name;
   json["vertices"] = profiler.nn_size();
+  // The roadmap planners' edges (LazyPRMstar's include those it never checked).
+  if (const auto* prm = dynamic_cast<const og::PRM*>(planner.get()))
+    json["edges"] = prm->edgeCount();
+  else if (const auto* lazy = dynamic_cast<const og::LazyPRM*>(planner.get()))
+    json["edges"] = lazy->edgeCount();
   json["margin"] = request.margin;
   if (request.per_motion_margins && motion_validator) json["sweep_margin_max"] = motion_validator->largest_margin();
   json["stack"] = "ompl";

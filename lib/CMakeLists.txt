@@ -83,7 +83,7 @@ nncd_find_ompl()
 set(NNCD_OPTIONAL_LIBRARIES)
 if(NNCD_HAVE_OMPL)
   add_library(nncd_ompl INTERFACE)
-  target_link_libraries(nncd_ompl INTERFACE nncd_nn_factory nncd_profile nncd_scenario nncd_ompl_imported)
+  target_link_libraries(nncd_ompl INTERFACE nncd_nn_factory nncd_profile nncd_scenario nncd_planner nncd_ompl_imported)
   nncd_target_defaults(nncd_ompl)
   list(APPEND NNCD_OPTIONAL_LIBRARIES nncd_ompl)
   # The installed nncdConfig.cmake wraps OMPL the same way (see it).

@@ -110,7 +110,7 @@ nncd_test(test_profile test_profile.cpp)
 target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)
 
 if(TARGET nncd::ompl)
-  nncd_test(test_ompl test_ompl.cpp)
+  nncd_test(test_ompl test_ompl.cpp test_ompl_radius_connection.cpp)
   target_link_libraries(test_ompl PRIVATE nncd::ompl)
   # nncd's checker in OMPL against FCL as OMPL.app calls it (the peer header).
   nncd_test(test_ompl_collision test_ompl_collision.cpp alloc_counter.cpp)

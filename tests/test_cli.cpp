@@ -933,13 +933,56 @@ TEST(CliPlanOmplStack, SameSeedSameRunAndTheChosenNnAndConnection) {
             problem_inflation_margin(make_scenario("cubicles:robots=1,scale=25"), MotionSpacing::resolution(0.005)));
 }
 
+// R-NN on OMPL's roadmap planners is nncd's rule at Eq. 1's radius: one
+// R-NN query per milestone, no K-NN, the record says so (with eta), and the
+// path passes the independent check; eta = 2 gives more edges.
+TEST(CliPlanOmplStack, RoadmapPlannersTakeEq1sRadiusAndTheHeuristic) {
+  const Problem problem = make_scenario("hypercube:d=3,mu=0.25");
+  for (const std::string planner : {"sprm_star", "lazy_sprm_star"}) {
+    SCOPED_TRACE(planner);
+    const auto plan = [&](std::vector<std::string> extra) {
+      std::vector<std::string> args = {"plan",       "--stack", "ompl", "--planner", planner, "--scenario",
+                                       problem.name, "--n",     "400",  "--seed",    "4"};
+      args.insert(args.end(), extra.begin(), extra.end());
+      const CliResult r = run(args);
+      EXPECT_EQ(r.code, 0) << r.err;
+      return nlohmann::json::parse(r.out);
+    };
+    const auto rnn = plan({"--connect", "rnn"});
+    EXPECT_EQ(rnn["connect"], "rnn");
+    EXPECT_EQ(rnn["radius_rule"], "eq1");
+    EXPECT_EQ(rnn["eta"].get<double>(), 1.0);
+    EXPECT_EQ(rnn["counts"]["knn"], 0);
+    EXPECT_GE(rnn["counts"]["rnn"].get<long>(), 402);
+    EXPECT_GT(rnn["edges"].get<long>(), 0);
+    ASSERT_TRUE(rnn["solved"].get<bool>());
+    PlannerResult result;
+    result.solved = true;
+    result.cost = rnn["cost"].get<double>();
+    result.path = rnn["path"].get<std::vector<std::vector<double>>>();
+    PlannerOptions options;
+    options.spacing = MotionSpacing::resolution(0.01);
+    testing_planners::expect_valid_path(problem, options, result);
+    const auto wide = plan({"--connect", "rnn", "--eta", "2"});
+    EXPECT_EQ(wide["eta"].get<double>(), 2.0);
+    EXPECT_GT(wide["edges"].get<long>(), rnn["edges"].get<long>());
+    // R^3 has no compact factor: the heuristic is plain R-NN, the same
+    // roadmap (GNAT's own work, dist_evals, varies with PRM's solution thread).
+    const auto heuristic = plan({"--connect", "rnn-heuristic"});
+    EXPECT_EQ(heuristic["connect"], "rnn-heuristic");
+    for (const char* key : {"rnn", "lp", "cd_in_lp"}) EXPECT_EQ(heuristic["counts"][key], rnn["counts"][key]) << key;
+    EXPECT_EQ(heuristic["edges"], rnn["edges"]);
+  }
+}
+
 TEST(CliPlanOmplStack, WhatOmplCannotRunExitsTwoNamingIt) {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--planner", "mplb"}, "mplb has no OMPL 1.5 planner; OMPL has sprm_star (PRMstar)"},
-      {{"--planner", "sprm_star", "--connect", "rnn"}, "OMPL's PRMstar connects by K-NN only"},
-      {{"--planner", "rrt_star", "--connect", "rnn-heuristic"}, "OMPL's planners take knn or rnn"},
+      {{"--planner", "lbt_rrt", "--connect", "rnn"}, "OMPL's LBTRRT connects by K-NN only"},
+      {{"--planner", "rrt_star", "--connect", "rnn-heuristic"}, "OMPL's RRTstar has its own R-NN radius"},
       {{"--planner", "rrt_star", "--step", "0.1"}, "give --res, not --step"},
-      {{"--planner", "rrt_star", "--eta", "2"}, "--eta is nncd's"},
+      {{"--planner", "rrt_star", "--connect", "rnn", "--eta", "2"}, "--eta is Eq. 1's factor"},
+      {{"--planner", "sprm_star", "--eta", "1"}, "OMPL's PRMstar with K-NN uses its own constants"},
       {{"--planner", "rrt_star", "--new-state-check", "separate"}, "checks the new state in the motion"},
       {{"--planner", "sprm_star", "--neighborhoods", "all-pairs"}, "one neighbourhood per vertex"},
       {{"--planner", "fmt_star", "--nn", "kd_tree"}, "FMT has no setNearestNeighbors"},

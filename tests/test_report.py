@@ -10,7 +10,7 @@ its name and line. tests/data/study_tiny.jsonl is a few jobs per experiment cut
 from real quick runs (the Fig. 8 jobs are failures: the binary predated
 --inflate), so the report's handling of failed jobs is exercised too; its
 OMPL-stack jobs (`nncd plan --stack ompl`) were run at four of those points
-of Figs. 6b and 7 each.
+of Figs. 6a, 6b and 7 each, and at three n per scene and scheme of Fig. 9b.
 """
 
 import argparse
@@ -31,8 +31,8 @@ NNCD = os.path.join(ROOT, "build", "bin", "nncd")
 FIGURES = ["fig1_mplb_breakdown", "fig3_mplb_chi", "fig4_rrt_star_chi_d", "fig5_rrt_star_breakdown_d",
            "fig4_rrt_star_chi_d_open", "fig5_rrt_star_breakdown_d_open",
            "fig6a_sprm_star_rnn", "fig6b_sprm_star_knn", "fig7_lbt_rrt_chi_m", "fig8_rrt_star_chi_res",
-           "fig9b_lazy_sprm_star_cost", "beyond_nn_backends", "stacks_sprm_star_hypercube_ompl",
-           "stacks_lbt_rrt_polygons_ompl"]
+           "fig9b_lazy_sprm_star_cost", "beyond_nn_backends", "stacks_sprm_star_hypercube_ompl_rnn",
+           "stacks_sprm_star_hypercube_ompl_knn", "stacks_lbt_rrt_polygons_ompl"]
 HEADINGS = ["Fig. 1", "Fig. 3", "Table 2", "Fig. 4", "Fig. 5", "Table 3", "Fig. 6a", "Fig. 6b", "Fig. 7",
             "Table 4", "Fig. 8", "Table 5", "Fig. 9b", "NN backend", "Unit-ball volumes", "Machine, build",
             "Both stacks"]
@@ -145,7 +145,7 @@ class BothStacksSection(unittest.TestCase):
         sys.path.insert(0, os.path.join(ROOT, "tools"))
         from nncd_report.plots import Figures
         from nncd_report.runs import Study
-        from nncd_report.sections.stacks import pair_section
+        from nncd_report.sections.stacks import pair_section, trend_judge
         records = []
         for d in (2, 4, 8, 16):
             for seed in (1, 2):
@@ -156,8 +156,33 @@ class BothStacksSection(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             body, verdicts = pair_section(Study({}, records), Figures(tmp), "sprm_star_hypercube_ompl",
                                           "sprm_star_hypercube", "Fig. 6b", "d", "d", "mu", {"connect": "knn"},
-                                          "PRMstar", {"chi_trend": 1})
+                                          "PRMstar", trend_judge(1))
         return "\n".join(b for b in body if b), verdicts
+
+    def test_fig6a_agrees_where_the_peak_is_inside_the_range(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.stacks import pair_section, peak_judge
+        records = []
+        for d, nncd_chi, ompl_chi in ((2, 9.0, 1.0), (4, 5.0, 3.0), (8, 3.0, 2.0), (16, 2.0, 2.0)):
+            for seed in (1, 2):
+                for exp, value in (("sprm_star_hypercube", nncd_chi), ("sprm_star_hypercube_ompl", ompl_chi)):
+                    r = self.run_record(exp, d, seed, value, 1000, 1.0, 100, 1.0)
+                    r["job"]["point"]["connect"] = "rnn"
+                    records.append(r)
+                # a K-NN run of OMPL's with its peak inside: filtered out of the R-NN pair
+                r = self.run_record("sprm_star_hypercube_ompl", d, seed, 9.0 if d == 2 else 1.0, 1000, 1.0, 100, 1.0)
+                records.append(r)
+        with tempfile.TemporaryDirectory() as tmp:
+            body, verdicts = pair_section(Study({}, records), Figures(tmp), "sprm_star_hypercube_ompl",
+                                          "sprm_star_hypercube", "Fig. 6a", "d", "d", "mu", {"connect": "rnn"},
+                                          "PRMstar", peak_judge)
+        text = "\n".join(b for b in body if b)
+        self.assertEqual(verdicts, {"nncd": "**Differs.**", "OMPL": "**Agrees.**"})
+        self.assertIn("nncd, mu = 0.25: peak chi 9 at d = 2 (at an end of the range)", text)
+        self.assertIn("OMPL, mu = 0.25: peak chi 3 at d = 4 (inside the range)", text)
+        self.assertIn("The paper: chi first rises with d, then converges", text)
 
     def test_verdict_per_stack(self):
         text, verdicts = self.section(1.0, 3.0)
@@ -177,6 +202,40 @@ class BothStacksSection(unittest.TestCase):
     def test_other_work_same_cost_is_the_algorithm(self):
         text, _ = self.section(3.0, 3.0)  # three times the calls at the same seconds per call
         self.assertIn("comes from the algorithm: different work", text)
+
+
+class Fig9bOnBothStacks(unittest.TestCase):
+    """Fig. 9b's claim per stack: K-NN's time over the heuristic's to 1.28 x the best cost either stack found;
+    at least 2x agrees."""
+
+    def test_each_stack_judged_by_its_own_times_to_the_common_level(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.runs import Study
+        from nncd_report.sections.stacks import lazy_pair_section
+        # (connect, n, seconds, cost): both stacks reach 1.28 x 100 = 128; nncd's heuristic 4x sooner than its
+        # K-NN, OMPL's only 1.1x.
+        curves = {"lazy_sprm_star_cost": {"rnn-heuristic": [(1000, 1.0, 120.0), (2000, 2.0, 100.0)],
+                                          "knn": [(1000, 2.0, 200.0), (2000, 4.0, 128.0)],
+                                          "rnn": [(1000, 0.5, 300.0), (2000, 1.0, 250.0)]},
+                  "lazy_sprm_star_cost_ompl": {"rnn-heuristic": [(1000, 3.0, 128.0), (2000, 6.0, 110.0)],
+                                               "knn": [(1000, 3.3, 128.0), (2000, 6.6, 105.0)],
+                                               "rnn": [(1000, 1.0, 400.0), (2000, 2.0, 300.0)]}}
+        records = []
+        for exp, schemes in curves.items():
+            for connect, points in schemes.items():
+                for n, seconds, cost in points:
+                    for seed in (1, 2):
+                        records.append({"job": {"experiment": exp, "point": {"scenario": "s", "connect": connect,
+                                                                              "n": n}, "seed": seed},
+                                        "result": {"cost": cost, "solved": True, "time_s": {"total": seconds},
+                                                   "edges": 10 * n, "vertices": n, "scenario": "s",
+                                                   "checker": "fcl"}})
+        body, verdicts = lazy_pair_section(Study({}, records), "lazy_sprm_star_cost_ompl", "lazy_sprm_star_cost",
+                                           "Fig. 9b", "LazyPRMstar")
+        text = "\n".join(b for b in body if b)
+        self.assertEqual(verdicts, {"nncd": "**Agrees.**", "OMPL": "**Differs.**"})
+        self.assertIn("nncd on `s`: K-NN / heuristic 4 at the paper's level", text)
+        self.assertIn("OMPL on `s`: K-NN / heuristic 1.1 at the paper's level", text)
 
 
 class ResSection(unittest.TestCase):

@@ -238,19 +238,18 @@ def sprm_star_hypercube(mode, scenes):
 
 
 def sprm_star_hypercube_ompl(mode, scenes):
-    # Fig. 6b on the paper's stack: OMPL's PRMstar (K-NN only) until n valid
+    # Figs. 6a and 6b on the paper's stack: OMPL's PRMstar until n valid
     # milestones besides start and goal, the roadmap nncd's sPRM* builds
-    # from n / (1 - mu) samples.
+    # from n / (1 - mu) samples. K-NN is PRMstar's own; R-NN is nncd's rule
+    # at Eq. 1's radius as its connection strategy (PRMstar has none).
     out = []
     for point, argv, log, _, est in sprm_star_hypercube(mode, scenes):
-        if point["connect"] != "knn":
-            continue
         argv = list(argv)
         argv[argv.index("--n") + 1] = str(point["n"])
         i = argv.index("--neighborhoods")
         del argv[i:i + 2]
         out.append((point, argv + list(OMPL_STACK), log.replace("sprm_star_hypercube", "sprm_star_hypercube_ompl"),
-                    "ompl_PRMstar", est))
+                    f"ompl_PRMstar_{point['connect']}", est * (2 if point["connect"] == "rnn" else 1)))
     return out
 
 
@@ -341,6 +340,22 @@ def lazy_sprm_star_cost_eta(mode, scenes):
              n / 4000 * 2 * eta ** 3) for eta in (1.5, 2.0) for n in ns]
 
 
+def lazy_sprm_star_cost_ompl(mode, scenes):
+    # Fig. 9b on the paper's stack: OMPL's LazyPRMstar until n milestones
+    # besides start and goal (it checks none when it adds them), K-NN its
+    # own, R-NN with and without the heuristic nncd's rule as its connection
+    # strategy, FCL as OMPL.app calls it underneath.
+    out = []
+    for point, argv, log, _, est in lazy_sprm_star_cost(mode, scenes):
+        argv = list(argv)
+        i = argv.index("--neighborhoods")
+        del argv[i:i + 2]
+        out.append((point, argv + list(OMPL_STACK) + list(OMPLAPP_CHECKER),
+                    log.replace("lazy_sprm_star_cost", "lazy_sprm_star_cost_ompl"),
+                    f"ompl_LazyPRMstar_{point['connect']}", est * 3))
+    return out
+
+
 def nn_backends(mode, scenes):
     # Beyond the paper: the whole planner's time and chi against the NN
     # structure, the paper's closing claim that a better NN structure pays.
@@ -372,11 +387,13 @@ EXPERIMENTS = [
     # The paper's stack (OMPL's planners), beside nncd's: fewer runs per point.
     Experiment("rrt_star_cubicles_open_d_ompl", "Fig. 4, Fig. 5 on OMPL's RRTstar", rrt_star_cubicles_open_d_ompl,
                {"quick": 3, "full": 20}),
-    Experiment("sprm_star_hypercube_ompl", "Fig. 6b on OMPL's PRMstar", sprm_star_hypercube_ompl,
+    Experiment("sprm_star_hypercube_ompl", "Figs. 6a, 6b on OMPL's PRMstar", sprm_star_hypercube_ompl,
                {"quick": 3, "full": 20}),
     Experiment("lbt_rrt_polygons_ompl", "Fig. 7 on OMPL's LBTRRT", lbt_rrt_polygons_ompl, {"quick": 3, "full": 20}),
     Experiment("rrt_star_cubicles_res_ompl", "Fig. 8 on OMPL's RRTstar", rrt_star_cubicles_res_ompl,
                {"quick": 3, "full": 20}),
+    Experiment("lazy_sprm_star_cost_ompl", "Fig. 9b on OMPL's LazyPRMstar", lazy_sprm_star_cost_ompl,
+               {"quick": 2, "full": 20}),
     Experiment("nn_backends", "beyond the paper: NN backends", nn_backends),
 ]
 

@@ -102,3 +102,20 @@ def reach_time(curve, level, min_success=0.5):
             return t0 + (t.mean - t0) * (c0 - level) / (c0 - c.mean)
         prev = (t.mean, c.mean)
     return None
+
+
+@dataclass
+class Peak:
+    """Where a curve of (x, mean y) peaks: x, the value there, and whether it is inside the range (not at
+    its first or last x): the shape of Fig. 6a's claim, a rise, a peak and a convergence."""
+    x: float
+    value: float
+    inside: bool
+
+
+def peak(xy):
+    """The Peak of [(x, y)] sorted by x; None below three points."""
+    if len(xy) < 3:
+        return None
+    x, value = max(xy, key=lambda t: t[1])
+    return Peak(x, value, x not in (xy[0][0], xy[-1][0]))

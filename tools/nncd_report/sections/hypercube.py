@@ -8,7 +8,7 @@ from ..formatting import DASH, fmt, fmt_int, fmt_stat, solved_cell, table
 from ..paper import PAPER
 from ..plots import chi_plot
 from ..runs import chi, count, mean_vertices, t_nn
-from ..stats import by_point, trend, verdict
+from ..stats import by_point, peak, trend, verdict
 from .common import counts_row, failure_note, finish
 
 SOFTWARE = PAPER["paper"]["software"]
@@ -53,12 +53,10 @@ def section_hypercube(study, figures):
     words = []
     peaks = {}
     for label, xp in curves["rnn"]:
-        xy = [(x, p.mean(chi)) for x, p in xp if p.runs]
-        if len(xy) >= 3:
-            d_peak = max(xy, key=lambda t: t[1])[0]
-            peaks[label] = (d_peak, max(b for _, b in xy), d_peak not in (xy[0][0], xy[-1][0]))
-            words.append(f"{label}: peak chi {fmt(peaks[label][1])} at d = {d_peak}"
-                         f" ({'inside the range' if peaks[label][2] else 'at an end of the range'})")
+        pk = peak([(x, p.mean(chi)) for x, p in xp if p.runs])
+        if pk is not None:
+            peaks[label] = (pk.x, pk.value, pk.inside)
+            words.append(f"{label}: {peak_words(pk, 'd')}")
     if len(peaks) >= 2:
         tops = [v[1] for v in peaks.values()]
         locs = [v[0] for v in peaks.values()]
@@ -110,3 +108,8 @@ def growth(series):
         words.append(f"{label} (d = {x0} to {x1}): T_NN x{fmt(ratio[0], 3)}, T_CD x{fmt(cd, 3)} (#CD in LP "
                      f"x{fmt(ratio[1], 3)}), edges per vertex {fmt(epv[0], 3)} to {fmt(epv[1], 3)}")
     return "; ".join(words) or DASH
+
+
+def peak_words(pk, x):
+    """"peak chi 29.1 at d = 2 (at an end of the range)"."""
+    return f"peak chi {fmt(pk.value)} at {x} = {pk.x} ({'inside the range' if pk.inside else 'at an end of the range'})"

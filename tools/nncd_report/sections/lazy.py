@@ -87,6 +87,42 @@ def identical_fraction(study, exp, scenario):
     return sum(math.isclose(a, b, rel_tol=1e-12) for a, b in pairs) / len(pairs)
 
 
+def scene_summary(study, exp, scenario, etas=None, optimum=None):
+    """One scene of a Fig. 9b experiment: each scheme's cost curve; the common level (the best mean cost
+    that the worst scheme reaches, over points solved in at least half their runs) and each scheme's time
+    to it; the paper's level (1.28 x the optimum: its Fig. 9b normalises costs by it; ours is the best cost
+    any run found, with the eta curves' runs when given, an upper bound, so the level may sit above the
+    paper's, never below; `optimum` overrides it) and the times to it; K-NN's time over the heuristic's at
+    each; edges per vertex."""
+    curves = {c: cost_curve(study, exp, scenario, c) for c, *_ in SCHEMES}
+    best = {c: min((s.mean for _, s, p in curves[c] if s and p.solved >= 0.5 * len(p.runs)), default=None)
+            for c, *_ in SCHEMES}
+    reached = [b for b in best.values() if b is not None]
+    level = max(reached) if reached else None
+    times = {c: reach_time(curves[c], level) if level is not None else None for c, *_ in SCHEMES}
+    runs_best = min((r["cost"] for cv in [*curves.values(), *(etas or {}).values()] for _, _, p in cv
+                     for r in p.runs if r.get("solved")), default=None) if optimum is None else optimum
+    paper_level = FIG9B["target_cost"] * runs_best if runs_best is not None else None
+    paper_times = {c: reach_time(curves[c], paper_level) if paper_level is not None else None for c, *_ in SCHEMES}
+    ratio = times["knn"] / times["rnn-heuristic"] if times["knn"] and times["rnn-heuristic"] else None
+    paper_ratio = (paper_times["knn"] / paper_times["rnn-heuristic"]
+                   if paper_times["knn"] and paper_times["rnn-heuristic"] else None)
+    epv = {c: float(np.mean([r["edges"] / max(r["vertices"], 1) for _, _, p in curves[c] for r in p.runs]))
+           if curves[c] else None for c, *_ in SCHEMES}
+    return {"curves": curves, "level": level, "times": times, "runs_best": runs_best, "paper_level": paper_level,
+            "paper_times": paper_times, "ratio": ratio, "paper_ratio": paper_ratio, "epv": epv}
+
+
+def decisive_ratio(summary):
+    """K-NN's time over the heuristic's where the verdict is taken: at the paper's level where both
+    schemes reach it, else at the common level."""
+    return summary["paper_ratio"] if summary["paper_ratio"] is not None else summary["ratio"]
+
+
+# The paper's "tenfold": a speed-up of at least this much counts as agreeing.
+AGREES_AT = 2
+
+
 def section_lazy(study, figures):
     exp = "lazy_sprm_star_cost"
     scenarios = study.values(exp, "scenario")
@@ -97,7 +133,11 @@ def section_lazy(study, figures):
         if scenario is None:
             no_data(ax, "no runs")
             continue
-        curves = {c: cost_curve(study, exp, scenario, c) for c, *_ in SCHEMES}
+        etas = eta_curves(study, scenario)
+        summary = scene_summary(study, exp, scenario, etas)
+        curves, level, times = summary["curves"], summary["level"], summary["times"]
+        paper_level, paper_times, runs_best = summary["paper_level"], summary["paper_times"], summary["runs_best"]
+        ratio, paper_ratio, epv = summary["ratio"], summary["paper_ratio"], summary["epv"]
         for c, label, marker, style in SCHEMES:
             cv = [(t, s, p) for t, s, p in curves[c] if s is not None]
             if cv:
@@ -112,19 +152,6 @@ def section_lazy(study, figures):
             for t, s, p in curves[c]:
                 tables.append([scenario, label, p.point["n"], fmt_int(mean_vertices(p)), fmt_stat(t, 3),
                                fmt_stat(s, 4), solved_cell(p)])
-        best = {c: min((s.mean for _, s, p in curves[c] if s and p.solved >= 0.5 * len(p.runs)), default=None)
-                for c, *_ in SCHEMES}
-        reached = [b for b in best.values() if b is not None]
-        level = max(reached) if reached else None
-        times = {c: reach_time(curves[c], level) if level is not None else None for c, *_ in SCHEMES}
-        # The paper's level: 1.28 x the optimum (its Fig. 9b normalises costs by it). Our optimum is the
-        # best cost any run found, an upper bound: the level may sit above the paper's, never below.
-        etas = eta_curves(study, scenario)
-        runs_best = min((r["cost"] for cv in [*curves.values(), *etas.values()] for _, _, p in cv for r in p.runs
-                         if r.get("solved")), default=None)
-        paper_level = FIG9B["target_cost"] * runs_best if runs_best is not None else None
-        paper_times = {c: reach_time(curves[c], paper_level) if paper_level is not None else None
-                       for c, *_ in SCHEMES}
         if level is not None:
             ax.axhline(level, ls="--", color="grey", lw=0.8)
             for c, *_ in SCHEMES:
@@ -135,18 +162,13 @@ def section_lazy(study, figures):
         ax.set_ylabel("solution cost (mean of solved runs)")
         ax.set_title(scenario, fontsize=8)
         ax.legend(title="beside each point: solved/runs", title_fontsize=7)
-        ratio = times["knn"] / times["rnn-heuristic"] if times["knn"] and times["rnn-heuristic"] else None
         reach_rows.append([scenario, fmt(level, 4), *[fmt_seconds(times[c]) if times[c] is not None else "not reached"
                                                       for c, *_ in SCHEMES], fmt(ratio, 3)])
-        paper_ratio = (paper_times["knn"] / paper_times["rnn-heuristic"]
-                       if paper_times["knn"] and paper_times["rnn-heuristic"] else None)
         paper_rows.append([scenario, f"{fmt(paper_level, 4)} ({FIG9B['target_cost']} x {fmt(runs_best, 4)})"
                            if paper_level is not None else DASH,
                            *[fmt_seconds(paper_times[c]) if paper_times[c] is not None else "not reached"
                              for c, *_ in SCHEMES], fmt(paper_ratio, 3)])
         same = identical_fraction(study, exp, scenario)
-        epv = {c: float(np.mean([r["edges"] / max(r["vertices"], 1) for _, _, p in curves[c] for r in p.runs]))
-               if curves[c] else None for c, *_ in SCHEMES}
         summaries.append((scenario, ratio, same, times, epv, paper_ratio))
         if etas:
             rows, speedups = eta_rows(scenario, {1.0: curves["rnn-heuristic"], **etas}, curves["knn"], paper_level)
@@ -190,10 +212,9 @@ def section_lazy(study, figures):
                      f"{' (a scheme did not reach the level)' if ratio is None else ''}, {at_paper}; {heur}; "
                      "edges per vertex: "
                      + ", ".join(f"{label} {fmt(epv[c], 3)}" for c, label, *_ in SCHEMES))
-        # Judged at the paper's level where both schemes reach it, else at the common one.
-        decisive = paper_ratio if paper_ratio is not None else ratio
+        decisive = decisive_ratio({"ratio": ratio, "paper_ratio": paper_ratio})
         if decisive is not None:
-            agree.append(decisive >= 2)
+            agree.append(decisive >= AGREES_AT)
     why = []
     if declines:
         why.append(f"where the Sec. 5.3 heuristic declines ({', '.join(declines)}: its projected radius is below "

@@ -2,33 +2,57 @@
 on the paper's stack (`nncd plan --stack ompl`: OMPL's planner of the same
 algorithm, its GNAT and motion validator, the checker each part names
 underneath: FCL as OMPL.app calls it, or nncd's where it inflates), beside
-nncd's own planners. Per figure: chi on both stacks, the paper's trend
-decided on each, and whether a difference between them comes from the
-algorithm (the two planners do different amounts of work: their counts
-differ) or from the primitives' constants (the same work at another cost
-per call)."""
+nncd's own planners. Per figure: chi on both stacks, the paper's claim
+decided on each (a trend of chi; Fig. 6a's rise to a peak inside the range;
+Fig. 9b's time to a cost, K-NN's over the heuristic's), and whether a
+difference in chi between them comes from the algorithm (the two planners
+do different amounts of work: their counts differ) or from the primitives'
+constants (the same work at another cost per call)."""
 
 import math
 
 import numpy as np
 
-from ..formatting import DASH, fmt, fmt_stat, table
+from ..formatting import DASH, fmt, fmt_seconds, fmt_stat, table
 from ..paper import PAPER
 from ..plots import chi_plot
 from ..runs import chi, count, str_sort, t_nn
-from ..stats import by_point, trend, trend_word, verdict
+from ..stats import by_point, peak, trend, trend_word, verdict
 from .common import Section, scenario_note
+from .hypercube import peak_words
+from .lazy import AGREES_AT, SCHEMES, decisive_ratio, scene_summary
 
-# (OMPL's experiment, nncd's, figure, x key, x label, group key or None, nncd's filter, OMPL planner, paper claim)
+def trend_judge(sign):
+    """The paper states a trend of chi (+1 rises, -1 falls): a group agrees when its chi has it."""
+    def judge(pts, x):
+        tr = trend(pts, by_point(x), chi)
+        return tr.sign == sign, f"chi {tr}"
+    judge.claim = lambda x: f"chi {trend_word(sign)} with {x}"
+    return judge
+
+
+def peak_judge(pts, x):
+    """Fig. 6a: chi rises, peaks and converges, so a group agrees when its peak is inside the range."""
+    pk = peak([(p.point[x], p.mean(chi)) for p in pts])
+    if pk is None:
+        return False, "too few points for a peak"
+    return pk.inside, peak_words(pk, x)
+
+
+peak_judge.claim = lambda x: f"chi first rises with {x}, then converges (its peak inside the range of {x})"
+
+# (OMPL's experiment, nncd's, figure, x key, x label, group key or None, filter on both, OMPL planner, judge)
 PAIRS = [
     ("rrt_star_cubicles_open_d_ompl", "rrt_star_cubicles_open_d", "Fig. 4", "d", "d (C-space dimension)", "N", {},
-     "RRTstar", PAPER["fig4"]),
+     "RRTstar", trend_judge(PAPER["fig4"]["chi_trend"])),
+    ("sprm_star_hypercube_ompl", "sprm_star_hypercube", "Fig. 6a", "d", "d", "mu", {"connect": "rnn"},
+     "PRMstar (R-NN: nncd's rule at Eq. 1's radius)", peak_judge),
     ("sprm_star_hypercube_ompl", "sprm_star_hypercube", "Fig. 6b", "d", "d", "mu", {"connect": "knn"}, "PRMstar",
-     PAPER["fig6b"]),
+     trend_judge(PAPER["fig6b"]["chi_trend"])),
     ("lbt_rrt_polygons_ompl", "lbt_rrt_polygons", "Fig. 7", "polygons", "polygons (m grows with them)", "sequence",
-     {}, "LBTRRT", PAPER["fig7"]),
+     {}, "LBTRRT", trend_judge(PAPER["fig7"]["chi_trend"])),
     ("rrt_star_cubicles_res_ompl", "rrt_star_cubicles_res", "Fig. 8", "res", "RES", None, {}, "RRTstar",
-     PAPER["fig8"]),
+     trend_judge(PAPER["fig8"]["chi_trend"])),
 ]
 
 # Counts within this factor of each other: the two planners do the same work.
@@ -66,37 +90,37 @@ def checker_note(study, ompl_exp, nncd_exp):
     return f"Checker underneath: {names(ompl_exp)} on OMPL's stack, {names(nncd_exp)} on nncd's."
 
 
-def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, where, planner, paper):
+def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, where, planner, judge):
     groups = study.values(ompl_exp, group) if group else [None]
     series, verdicts, words = [], {}, []
-    for stack, exp, filt in (("nncd", nncd_exp, where), ("OMPL", ompl_exp, {})):
-        signs, any_runs = [], False
+    for stack, exp in (("nncd", nncd_exp), ("OMPL", ompl_exp)):
+        flags, any_runs = [], False
         agreeing, differing = [], []
         for g in groups:
-            sel = dict(filt, **({group: g} if group else {}))
+            sel = dict(where, **({group: g} if group else {}))
             pts = sorted((p for p in study.of(exp, **sel) if p.runs), key=lambda p: p.point[x])
             label = f"{stack}" + (f", {group} = {g:g}" if group and isinstance(g, (int, float)) else
                                   f", {group} = {g}" if group else "")
             series.append((label, [(p.point[x], p) for p in pts]))
             any_runs = any_runs or bool(pts)
-            tr = trend(pts, by_point(x), chi)
-            signs.append(tr.sign)
-            words.append(f"{label}: chi {tr}")
+            agrees, said = judge(pts, x)
+            flags.append(agrees)
+            words.append(f"{label}: {said}")
             if pts and group:
-                (agreeing if tr.sign == paper["chi_trend"] else differing).append(f"{group} = {g:g}" if isinstance(
+                (agreeing if agrees else differing).append(f"{group} = {g:g}" if isinstance(
                     g, (int, float)) else f"{group} = {g}")
-        # The trend the paper states, at every group (every N, mu, sequence);
-        # where it holds at some groups only, the verdict names them.
-        verdicts[stack] = verdict(all(s == paper["chi_trend"] for s in signs) if any_runs else None)
+        # The paper's claim, at every group (every N, mu, sequence); where it
+        # holds at some groups only, the verdict names them.
+        verdicts[stack] = verdict(all(flags) if any_runs else None)
         if agreeing and differing:
             verdicts[stack] = f"**Agrees at {', '.join(agreeing)}; differs at {', '.join(differing)}.**"
-    plot = chi_plot(figures, f"stacks_{ompl_exp}", f"{figure}: chi on both stacks ({planner} vs nncd)", xlabel,
-                    series)
+    slug = ompl_exp + ("_" + "_".join(str(v) for v in where.values()) if where else "")
+    plot = chi_plot(figures, f"stacks_{slug}", f"{figure}: chi on both stacks ({planner} vs nncd)", xlabel, series)
     # Matched points: the same point key on both stacks.
     rows, work, cd_cost, nn_cost, chis = [], [], [], [], []
     order = (lambda p: (str_sort(p.point.get(group)), str_sort(p.point[x]))) if group else \
         (lambda p: str_sort(p.point[x]))
-    for p in sorted((p for p in study.of(ompl_exp) if p.runs), key=order):
+    for p in sorted((p for p in study.of(ompl_exp, **where) if p.runs), key=order):
         sel = dict(where, **{k: v for k, v in p.point.items()})
         q = next((q for q in study.of(nncd_exp, **sel) if q.runs), None)
         if q is None:
@@ -115,7 +139,7 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
                                if k not in where), fmt_stat(q.stat(chi)), fmt_stat(p.stat(chi)), fmt(r_cd, 2),
                      fmt(r_nn, 2), fmt(c_cd, 2), fmt(c_nn, 2)])
     body = [f"### {figure} on both stacks: OMPL's {planner} beside nncd's planner\n\n"
-            "Claim checked here: the paper's trend of chi (its own section adds the figure's other criteria).",
+            f"Claim checked here: {judge.claim(x)} (the figure's own section adds its other criteria).",
             scenario_note(study, ompl_exp),
             checker_note(study, ompl_exp, nncd_exp),
             plot,
@@ -131,13 +155,62 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
                   else f"the primitives' constants: the same work ({counts}) at another cost per call" if same_work
                   else f"the algorithm: different work ({counts}) at about the same cost per call" if same_cost
                   else f"both the algorithm ({counts}) and the primitives' constants")
-        expected = trend_word(paper["chi_trend"])
         body.append(
-            f"**Paper vs both stacks ({figure}).** The paper: chi {expected} with {x}. "
+            f"**Paper vs both stacks ({figure}).** The paper: {judge.claim(x)}. "
             f"Ours: {'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: "
             f"{verdicts['OMPL']} OMPL's chi is {fmt(chi_r, 2)} times nncd's (median over the points); a CD "
             f"call costs {fmt(cd_r, 2)} times and an NN call {fmt(nn_r, 2)} times nncd's there. The difference "
             f"comes from {source}.")
+    return body, verdicts
+
+
+# Fig. 9b on both stacks: (OMPL's experiment, nncd's, figure, OMPL planner).
+LAZY_PAIR = ("lazy_sprm_star_cost_ompl", "lazy_sprm_star_cost", "Fig. 9b",
+             "LazyPRMstar (R-NN: nncd's rule at Eq. 1's radius)")
+
+
+def best_cost(study, exps, scenario):
+    """The best cost any solved run of these experiments found on the scene: the optimum both stacks'
+    levels are taken from."""
+    return min((r["cost"] for exp in exps for p in study.of(exp, scenario=scenario) for r in p.runs
+                if r.get("solved")), default=None)
+
+
+def lazy_pair_section(study, ompl_exp, nncd_exp, figure, planner):
+    """Fig. 9b's claim on both stacks: K-NN's time over the heuristic's to the paper's level (1.28 x the best
+    cost either stack found on the scene; at the common level where a scheme does not reach it), per scene."""
+    scenarios = study.values(ompl_exp, "scenario")
+    flags, words, rows = {"nncd": [], "OMPL": []}, [], []
+    for scenario in scenarios:
+        optimum = best_cost(study, [ompl_exp, nncd_exp, "lazy_sprm_star_cost_eta"], scenario)
+        for stack, exp in (("nncd", nncd_exp), ("OMPL", ompl_exp)):
+            sm = scene_summary(study, exp, scenario, optimum=optimum)
+            decisive = decisive_ratio(sm)
+            if decisive is not None:
+                flags[stack].append(decisive >= AGREES_AT)
+            rows.append([f"`{scenario}`", stack, fmt(sm["paper_level"], 4),
+                         *[fmt_seconds(sm["paper_times"][c]) if sm["paper_times"][c] is not None else "not reached"
+                           for c, *_ in SCHEMES], fmt(sm["paper_ratio"], 3), fmt(sm["ratio"], 3),
+                         *[fmt(sm["epv"][c], 3) for c, *_ in SCHEMES]])
+            at = "at the paper's level" if sm["paper_ratio"] is not None else "at the common level"
+            words.append(f"{stack} on `{scenario}`: K-NN / heuristic {fmt(decisive, 3)} {at}"
+                         if decisive is not None else f"{stack} on `{scenario}`: not measurable (a scheme did "
+                                                      "not reach either level)")
+    mixed = "**Agrees on some scenes, differs on others.**"
+    verdicts = {stack: (verdict(all(f)) if f else verdict(None)) if len(set(f)) <= 1 else mixed
+                for stack, f in flags.items()}
+    body = [f"### {figure} on both stacks: OMPL's {planner} beside nncd's planner\n\n"
+            f"Claim checked here: the heuristic reaches a given cost faster than K-NN (at least {AGREES_AT}x, "
+            "the paper's tenfold being the target), timed to 1.28 x the best cost either stack found on the "
+            "scene. OMPL's LazyPRMstar adds milestones without checking them, so its n counts samples as "
+            "nncd's does.",
+            scenario_note(study, ompl_exp), checker_note(study, ompl_exp, nncd_exp),
+            table(["scene", "stack", "paper's level", *[f"time: {label}" for _, label, *_ in SCHEMES],
+                   "K-NN / heuristic there", "at the common level",
+                   *[f"edges per vertex: {label}" for _, label, *_ in SCHEMES]], rows)]
+    if rows:
+        body.append(f"**Paper vs both stacks ({figure}).** The paper: {PAPER['fig9b']['claim']} Ours: "
+                    f"{'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: {verdicts['OMPL']}")
     return body, verdicts
 
 
@@ -156,6 +229,13 @@ def section_stacks(study, figures):
         part, verdicts = pair_section(study, figures, *pair)
         body += [b for b in part if b]
         summary.append([figure, pair[7], verdicts["nncd"], verdicts["OMPL"]])
+    ompl_exp, nncd_exp, figure, planner = LAZY_PAIR
+    if study.of(ompl_exp):
+        part, verdicts = lazy_pair_section(study, *LAZY_PAIR)
+        body += [b for b in part if b]
+        summary.append([figure, planner, verdicts["nncd"], verdicts["OMPL"]])
+    else:
+        body.append(f"### {figure} on both stacks\n\nThis runs file has no job of experiment `{ompl_exp}`.")
     if summary:
         body.insert(1, table(["figure", "OMPL planner", "nncd's stack", "OMPL's stack"], summary) or DASH)
     return Section("stacks", "Both stacks: the paper's figures on OMPL's planners and on nncd's", body)

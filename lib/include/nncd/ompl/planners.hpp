@@ -14,16 +14,22 @@
 //   lbt_rrt          LBTRRT         iterations
 //   fmt_star         FMT            valid samples (setNumSamples; extended FMT* off)
 //
+// PRMstar is OmplPrmStar: its path is the best of its final roadmap, not
+// the one its solution thread last saw (which varies with thread timing).
 // nncd's sPRM* and FMT* draw n samples and keep the valid ones; OMPL's
 // PRMstar and FMT sample until n are valid, so on a world of free share p
 // the OMPL stack's n matches the nncd stack's p n. MPLB has no OMPL 1.5
-// counterpart. OMPL's planners connect by K-NN unless told otherwise;
-// RRTstar and FMT also take R-NN (setKNearest(false), setNearestK(false)),
-// the others only K-NN.
+// counterpart. OMPL's planners connect by K-NN unless told otherwise.
+// RRTstar and FMT also take R-NN at OMPL's own radius (setKNearest(false),
+// setNearestK(false)). PRMstar and LazyPRMstar have no R-NN of their own:
+// for R-NN (and Sec. 5.3's heuristic) they get nncd's rule at Eq. 1's
+// radius as their connection strategy (ompl/radius_connection.hpp), the
+// paper's sPRM* and Lazy-sPRM* on OMPL's planners. LBTRRT: K-NN only.
 
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -41,6 +47,7 @@
 #include "nncd/core/error.hpp"
 #include "nncd/ompl/nearest_neighbors.hpp"
 #include "nncd/ompl/profile.hpp"
+#include "nncd/ompl/radius_connection.hpp"
 #include "nncd/ompl/timed_nn.hpp"
 
 namespace nncd {
@@ -50,6 +57,30 @@ class OmplLbtRrt final : public ompl::geometric::LBTRRT {
  public:
   using LBTRRT::LBTRRT;
   unsigned iterations() const { return iterations_; }
+};
+
+/// PRMstar whose solution is the best path of the roadmap it ends with.
+/// OMPL's PRM takes its path from a thread that searches the roadmap every
+/// millisecond, so which path it returns depends on thread timing; the best
+/// path of its final roadmap does not. (The roadmap itself repeats while PRM
+/// only grows it: PRM alternates growing and expanding by wall time, 0.4 s
+/// and 0.2 s, so longer runs mix in expansion milestones by the clock.)
+class OmplPrmStar : public ompl::geometric::PRMstar {
+ public:
+  using PRMstar::PRMstar;
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override {
+    const ompl::base::PlannerStatus status = PRMstar::solve(ptc);
+    ompl::base::PathPtr best;
+    maybeConstructSolution(startM_, goalM_, best);  // the best path, whether or not it meets the objective
+    if (!best) return status;
+    ompl::base::PlannerSolution solution(best);
+    solution.setPlannerName(getName());
+    pdef_->clearSolutionPaths();
+    pdef_->addSolutionPath(solution);
+    // Start to goal milestone: it reaches the goal. (PRM's own word for the
+    // same path, exact or approximate, also varies with the thread's timing.)
+    return ompl::base::PlannerStatus::EXACT_SOLUTION;
+  }
 };
 
 /// FMT with the timed NN: FMT has no setNearestNeighbors in 1.5.2, but its
@@ -66,10 +97,11 @@ class OmplFmt final : public ompl::geometric::FMT {
 
 /// How a run on the OMPL stack is set up, beyond its problem definition.
 struct OmplStackSettings {
-  std::size_t n = 1000;      // what the planner's budget counts (see the header)
-  bool k_nearest = true;     // false: R-NN (RRTstar and FMT only)
-  double range = 0.0;        // tree planners' longest extension; 0: OMPL's default (0.2 x extent)
-  std::string nncd_backend;  // empty: OMPL's own structure; else nncd's backend of that name
+  std::size_t n = 1000;                           // what the planner's budget counts (see the header)
+  Connection connection = Connection::kKNearest;  // R-NN as the header says per planner
+  std::optional<double> eta;                      // Eq. 1's factor for nncd's R-NN rule (PRMstar, LazyPRMstar); none: 1
+  double range = 0.0;                             // tree planners' longest extension; 0: OMPL's default (0.2 x extent)
+  std::string nncd_backend;                       // empty: OMPL's own structure; else nncd's backend of that name
 };
 
 /// One of OMPL's planners as the nncd planner it is.
@@ -77,17 +109,18 @@ struct OmplStackPlanner {
   std::string_view nncd_name, ompl_name;
   std::string_view budget;  // what n counts, for the record
   bool tree = false;        // n iterations (a tree planner)
-  bool r_nn = false;        // takes R-NN as well as K-NN
+  bool r_nn = false;        // has R-NN of its own, at OMPL's radius
+  bool eq1_r_nn = false;    // a roadmap planner: R-NN is nncd's rule at Eq. 1's radius
   bool milestones = false;  // ends when its NN structure holds n + 2 states
 };
 
 inline const std::vector<OmplStackPlanner>& ompl_stack_planners() {
   static const std::vector<OmplStackPlanner> table = {
-      {"sprm_star", "PRMstar", "valid samples", false, false, true},
-      {"lazy_sprm_star", "LazyPRMstar", "samples", false, false, true},
-      {"rrt_star", "RRTstar", "iterations", true, true, false},
-      {"lbt_rrt", "LBTRRT", "iterations", true, false, false},
-      {"fmt_star", "FMT", "valid samples", false, true, false},
+      {"sprm_star", "PRMstar", "valid samples", false, false, true, true},
+      {"lazy_sprm_star", "LazyPRMstar", "samples", false, false, true, true},
+      {"rrt_star", "RRTstar", "iterations", true, true, false, false},
+      {"lbt_rrt", "LBTRRT", "iterations", true, false, false, false},
+      {"fmt_star", "FMT", "valid samples", false, true, false, false},
   };
   return table;
 }
@@ -102,11 +135,30 @@ inline const OmplStackPlanner& ompl_stack_planner(std::string_view name) {
   throw InputError("--stack ompl: " + std::string(name) + " has no OMPL 1.5 planner; OMPL has " + names);
 }
 
+/// How the run's R-NN radius is set: "eq1" (nncd's rule on a roadmap
+/// planner), "ompl" (the planner's own), "" for K-NN.
+inline std::string ompl_stack_radius(const OmplStackPlanner& entry, const OmplStackSettings& settings) {
+  if (settings.connection == Connection::kKNearest) return "";
+  return entry.eq1_r_nn ? "eq1" : "ompl";
+}
+
 /// InputError when `entry` cannot run `settings`: R-NN on a K-NN-only
-/// planner, an nncd NN structure for FMT (no setNearestNeighbors).
+/// planner, the heuristic or eta where R-NN is OMPL's own, an nncd NN
+/// structure for FMT (no setNearestNeighbors).
 inline void check_ompl_stack_settings(const OmplStackPlanner& entry, const OmplStackSettings& settings) {
-  if (!settings.k_nearest && !entry.r_nn)
-    throw InputError("--stack ompl: OMPL's " + std::string(entry.ompl_name) + " connects by K-NN only (--connect knn)");
+  const std::string planner(entry.ompl_name);
+  const bool eq1 = ompl_stack_radius(entry, settings) == "eq1";
+  if (settings.connection != Connection::kKNearest && !entry.r_nn && !entry.eq1_r_nn)
+    throw InputError("--stack ompl: OMPL's " + planner + " connects by K-NN only (--connect knn)");
+  if (settings.connection == Connection::kRadiusHeuristic && !eq1)
+    throw InputError("--stack ompl: OMPL's " + planner +
+                     " has its own R-NN radius; Sec. 5.3's heuristic runs on PRMstar and LazyPRMstar, whose "
+                     "R-NN is nncd's rule (--connect rnn)");
+  if (settings.eta && !eq1)
+    throw InputError(
+        "--stack ompl: --eta is Eq. 1's factor, used by PRMstar and LazyPRMstar with --connect rnn or "
+        "rnn-heuristic; OMPL's " +
+        planner + (settings.connection == Connection::kKNearest ? " with K-NN" : "") + " uses its own constants");
   if (!settings.nncd_backend.empty() && entry.ompl_name == "FMT")
     throw InputError(
         "--stack ompl: OMPL's FMT has no setNearestNeighbors; it runs on OMPL's own structure "
@@ -114,7 +166,8 @@ inline void check_ompl_stack_settings(const OmplStackPlanner& entry, const OmplS
 }
 
 /// The planner on `pdef`, configured by `settings` (K-NN or R-NN, range,
-/// NN structure); InputError as check_ompl_stack_settings() says.
+/// NN structure); InputError as check_ompl_stack_settings() says (and for
+/// nncd's R-NN rule on a space nncd does not know).
 inline ompl::base::PlannerPtr make_ompl_stack_planner(const OmplStackPlanner& entry,
                                                       const ompl::base::ProblemDefinitionPtr& pdef,
                                                       const OmplStackSettings& settings) {
@@ -130,17 +183,23 @@ inline ompl::base::PlannerPtr make_ompl_stack_planner(const OmplStackPlanner& en
 
     return planner;
   };
-  if (entry.ompl_name == "PRMstar") return finish(std::make_shared<og::PRMstar>(si));
-  if (entry.ompl_name == "LazyPRMstar") return finish(std::make_shared<og::LazyPRMstar>(si));
+  const bool k_nearest = settings.connection == Connection::kKNearest;
+  const auto roadmap = [&](auto planner) {
+    // n milestones besides start and goal: the heuristic's n_max.
+    if (!k_nearest) use_radius_connection(*planner, settings.connection, settings.eta.value_or(1.0), settings.n + 2);
+    return finish(planner);
+  };
+  if (entry.ompl_name == "PRMstar") return roadmap(std::make_shared<OmplPrmStar>(si));
+  if (entry.ompl_name == "LazyPRMstar") return roadmap(std::make_shared<og::LazyPRMstar>(si));
   if (entry.ompl_name == "RRTstar") {
     auto planner = std::make_shared<og::RRTstar>(si);
-    planner->setKNearest(settings.k_nearest);
+    planner->setKNearest(k_nearest);
     return finish(planner);
   }
   if (entry.ompl_name == "LBTRRT") return finish(std::make_shared<OmplLbtRrt>(si));
   auto planner = std::make_shared<OmplFmt>(si);
   planner->setNumSamples(static_cast<unsigned>(settings.n));
-  planner->setNearestK(settings.k_nearest);
+  planner->setNearestK(k_nearest);
   planner->setExtendedFMT(false);  // 1.5.2's default keeps sampling until it solves: n would mean nothing
   return finish(planner);
 }

@@ -12,6 +12,7 @@
 //                         subclass may redefine the distance (Dubins and
 //                         Reeds-Shepp derive from SE2StateSpace), so it is
 //                         not trusted to be the parent's metric.
+//   nncd_atoms_of(space)  its atoms, with the OMPL space's bounds.
 //   make_ompl_space(spec) the OMPL space of an nncd spec, from OMPL's own
 //                         classes and default weights (R^d in [0, 1]^d).
 //   copy_to_ompl / copy_from_ompl   values between the two layouts.
@@ -83,6 +84,35 @@ inline std::optional<SpaceSpec> nncd_spec_of(const ompl::base::StateSpace& space
       spec.components.push_back(std::move(c));
   }
   return spec;
+}
+
+/// The atoms of nncd_spec_of(space), each Euclidean one bounded by its
+/// RealVectorStateSpace's bounds (a spec carries no bounds, and Eq. 1 needs
+/// the space's measure), if the space has an nncd equivalent.
+inline std::optional<std::vector<Atom>> nncd_atoms_of(const ompl::base::StateSpace& space) {
+  namespace ob = ompl::base;
+  const std::optional<SpaceSpec> spec = nncd_spec_of(space);
+  if (!spec) return std::nullopt;
+  std::vector<const ob::RealVectorBounds*> boxes;  // depth first: the atoms' order
+  const auto collect = [&](const auto& self, const ob::StateSpace& s) -> void {
+    if (const auto* r = dynamic_cast<const ob::RealVectorStateSpace*>(&s)) {
+      boxes.push_back(&r->getBounds());
+    } else if (const auto* c = dynamic_cast<const ob::CompoundStateSpace*>(&s)) {
+      for (unsigned i = 0; i < c->getSubspaceCount(); ++i) self(self, *c->getSubspace(i));
+    }
+  };
+  collect(collect, space);
+  std::vector<Atom> atoms = spec->atoms();
+  std::size_t next = 0;
+  for (Atom& a : atoms) {
+    if (a.compact()) continue;
+    if (next == boxes.size() || boxes[next]->low.size() != static_cast<std::size_t>(a.dim)) return std::nullopt;
+    a.lower = boxes[next]->low;
+    a.upper = boxes[next]->high;
+    ++next;
+  }
+  if (next != boxes.size()) return std::nullopt;
+  return atoms;
 }
 
 inline ompl::base::StateSpacePtr make_ompl_component(const SpecComponent& c) {
