@@ -26,11 +26,13 @@
 namespace nncd::bench {
 namespace {
 
-// d from 2 to 36 (R2 .. R32, SE3 = 6, SE2^8 = 24, SE3^6 = 36); sizes in half
+// d from 2 to 36 (R2 .. R32, SE3 = 6, SE3^2 .. SE3^4 = 12 .. 24, SE2^8 = 24,
+// SE3^6 = 36: the multi-robot spaces of the study's Figs. 4-5); sizes in half
 // decades to 1e4 everywhere (tools/calibrate_auto.py needs the steps
 // between them), and 1e5 where a tree pays (d <= 6) for the backends that
 // insert without rebuilding and do not scan.
-const std::vector<std::string> kGrowSpaces = {"R2", "R3", "R6", "R9", "R16", "R32", "SO3", "SE3", "SE2^8", "SE3^6"};
+const std::vector<std::string> kGrowSpaces = {"R2",  "R3",  "R6",    "R9",    "R12",   "R16",   "R32",
+                                              "SO3", "SE3", "SE3^2", "SE3^3", "SE3^4", "SE2^8", "SE3^6"};
 const std::vector<int> kGrowSizes = {100, 300, 1000, 3000, 10000, 100000};
 
 bool worth_growing(const std::string& backend, const std::string& spec, int n) {

@@ -159,6 +159,28 @@ class BothStacksSection(unittest.TestCase):
                                           "PRMstar", trend_judge(1))
         return "\n".join(b for b in body if b), verdicts
 
+    def test_fig5_agrees_where_nn_share_rises_past_a_half(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.stacks import pair_section, share_judge
+        records = []
+        for d, nncd_nn_s, ompl_nn_s in ((2, 0.5, 0.2), (4, 1.0, 0.3), (8, 2.0, 0.5), (16, 4.0, 0.6)):
+            for seed in (1, 2):
+                records.append(self.run_record("sprm_star_hypercube", d, seed, 1.0, 1000, 1.0, 100, nncd_nn_s))
+                records.append(self.run_record("sprm_star_hypercube_ompl", d, seed, 1.0, 1000, 1.0, 100, ompl_nn_s))
+        with tempfile.TemporaryDirectory() as tmp:
+            body, verdicts = pair_section(Study({}, records), Figures(tmp), "sprm_star_hypercube_ompl",
+                                          "sprm_star_hypercube", "Fig. 5", "d", "d", "mu", {"connect": "knn"},
+                                          "PRMstar", share_judge(1))
+            figure = os.path.join(tmp, "figures", "stacks_sprm_star_hypercube_ompl_knn_nn_share.png")
+            self.assertTrue(os.path.exists(figure))
+        text = "\n".join(b for b in body if b)
+        # nncd: 1/3 -> 4/5 of the run; OMPL: 1/6 -> 3/8, rising but never most of it.
+        self.assertEqual(verdicts, {"nncd": "**Agrees.**", "OMPL": "**Differs.**"})
+        self.assertIn("nncd, mu = 0.25: NN's share of the total rises", text)
+        self.assertIn("80% at d = 16", text)
+
     def test_fig6a_agrees_where_the_peak_is_inside_the_range(self):
         sys.path.insert(0, os.path.join(ROOT, "tools"))
         from nncd_report.plots import Figures

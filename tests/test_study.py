@@ -191,7 +191,8 @@ def main():
     on_cfg = [j for j in with_dir if "--problem" in j.argv]
     check({j.experiment for j in on_cfg} == {"rrt_star_cubicles_d", "rrt_star_cubicles_res",
                                              "rrt_star_cubicles_res_ompl", "lazy_sprm_star_cost",
-                                             "lazy_sprm_star_cost_eta", "lazy_sprm_star_cost_ompl"},
+                                             "lazy_sprm_star_cost_eta", "lazy_sprm_star_cost_ompl",
+                                             "rrt_star_cubicles_d_ompl"},
           "--omplapp: Fig. 8, Fig. 9b and Figs. 4-5 (furnished) plan on OMPL.app's cubicles.cfg")
     check(all(j.argv[j.argv.index("--problem") + 1] == cfg and "--scenario" not in j.argv for j in on_cfg) and
           all(("--copies" in j.argv) == (j.point["robots"] > 1) and

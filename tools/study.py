@@ -203,16 +203,17 @@ rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES, on_omp
 rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
 
 
-def rrt_star_against_d_ompl(name, scene):
+def rrt_star_against_d_ompl(name, scene, on_omplapp=False):
     """Figs. 4, 5 on the paper's stack: OMPL's RRTstar with R-NN (the paper
     counts #R-NN), the same scenes and iterations."""
     def build(mode, scenes):
         return [(point, argv + list(OMPL_STACK) + list(OMPLAPP_CHECKER) + ["--connect", "rnn"], log, "ompl_RRTstar",
                  est)
-                for point, argv, log, _, est in rrt_star_against_d(name, scene)(mode, scenes)]
+                for point, argv, log, _, est in rrt_star_against_d(name, scene, on_omplapp)(mode, scenes)]
     return build
 
 
+rrt_star_cubicles_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_d_ompl", CUBICLES, on_omplapp=True)
 rrt_star_cubicles_open_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_open_d_ompl", CUBICLES + "furniture=0,")
 
 
@@ -385,7 +386,10 @@ EXPERIMENTS = [
     Experiment("lazy_sprm_star_cost", "Fig. 9b", lazy_sprm_star_cost),
     Experiment("lazy_sprm_star_cost_eta", "Fig. 9b (Eq. 1's constant)", lazy_sprm_star_cost_eta),
     # The paper's stack (OMPL's planners), beside nncd's: fewer runs per point.
-    Experiment("rrt_star_cubicles_open_d_ompl", "Fig. 4, Fig. 5 on OMPL's RRTstar", rrt_star_cubicles_open_d_ompl,
+    Experiment("rrt_star_cubicles_d_ompl", "Fig. 4, Fig. 5 on OMPL's RRTstar", rrt_star_cubicles_d_ompl,
+               {"quick": 3, "full": 20}),
+    Experiment("rrt_star_cubicles_open_d_ompl", "Fig. 4, Fig. 5 (open rooms) on OMPL's RRTstar",
+               rrt_star_cubicles_open_d_ompl,
                {"quick": 3, "full": 20}),
     Experiment("sprm_star_hypercube_ompl", "Figs. 6a, 6b on OMPL's PRMstar", sprm_star_hypercube_ompl,
                {"quick": 3, "full": 20}),

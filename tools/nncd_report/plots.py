@@ -69,18 +69,21 @@ def log_if_spans_decades(ax, values, decades=1.5):
         ax.set_yscale("log")
 
 
-def chi_plot(figures, name, title, xlabel, series, failed_note=""):
-    """chi against x, one curve per series: [(label, [(x, Point)])]."""
+CHI_LABEL = r"$\chi$ = T$_{NN}$ / T$_{CD}$"
+
+
+def chi_plot(figures, name, title, xlabel, series, failed_note="", y=chi, ylabel=CHI_LABEL):
+    """chi (or another per-run quantity y) against x, one curve per series: [(label, [(x, Point)])]."""
     fig, (ax,) = axes()
     drawn, values = False, []
     for label, xp in series:
-        ss = [p.stat(chi) for _, p in xp]
+        ss = [p.stat(y) for _, p in xp]
         drawn |= errorbar(ax, [x for x, _ in xp], ss, label)
         values += [s.hi for s in ss if s] + [s.lo for s in ss if s]
     if drawn:
         log_if_spans_decades(ax, values)
         ax.set_xlabel(xlabel)
-        ax.set_ylabel(r"$\chi$ = T$_{NN}$ / T$_{CD}$")
+        ax.set_ylabel(ylabel)
         if len(series) > 1:
             ax.legend()
     else:

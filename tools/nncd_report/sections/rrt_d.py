@@ -67,7 +67,7 @@ def section_rrt_d(study, figures, exp, anchor, suffix, scene):
                        "chance of that falls geometrically with l), so each NN query searches a "
                        "tiny tree and stays cheap while every iteration still pays a CD call, which keeps chi low "
                        "there. " if stuck else
-                       "The tree grows at every d, so NN queries search a real tree. "))
+                       "The tree grows at every d, so NN queries search a real tree. ") + per_call(ok))
         chi_agree = None if tr_big.pairs < 3 else tr_big.sign == FIG4["chi_trend"] and slope_up
         # "Most of the time" read literally: NN's share above a half at the largest d.
         share_agree = None if share_tr.pairs < 3 else share_tr.sign == FIG5["nn_share_trend"] and \
@@ -89,3 +89,36 @@ def section_rrt_d(study, figures, exp, anchor, suffix, scene):
             (" Why: unsuccessful iterations cost a CD call each but, with the tree this small, almost no NN time."
              if stuck else ""))
     return finish(study, exp, anchor, f"Figs. 4, 5, Table 3: RRT* on {scene} against d", body)
+
+
+def per_call(points):
+    """What an NN and a CD call cost at the smallest and largest d (and from which NN structure, over a
+    tree of how many vertices): chi rises with d only where the first grows faster than the second."""
+    def mean_of(p, f):
+        v = [f(r) for r in p.runs]
+        v = [x for x in v if x is not None]
+        return float(np.mean(v)) if v else None
+
+    def nn_us(r):
+        calls = r["counts"]["nn"] + r["counts"]["knn"] + r["counts"]["rnn"]
+        return 1e6 * t_nn(r) / calls if calls else None
+
+    def cd_us(r):
+        return 1e6 * r["time_s"]["cd"] / r["counts"]["cd"] if r["counts"]["cd"] else None
+
+    def structure(p):
+        names = [r.get("nn_structure") for r in p.runs if r.get("nn_structure")]
+        return max(set(names), key=names.count) if names else "?"
+
+    if len(points) < 2:
+        return ""
+    a, b = points[0], points[-1]
+    nn = [mean_of(p, nn_us) for p in (a, b)]
+    cd = [mean_of(p, cd_us) for p in (a, b)]
+    if None in nn or None in cd:
+        return ""
+    faster = "faster" if nn[1] / nn[0] > cd[1] / cd[0] else "slower"
+    return (f"From d = {a.point['d']} to {b.point['d']} an NN call takes {fmt(nn[0], 3)} to {fmt(nn[1], 3)} us "
+            f"(`{structure(a)}` to `{structure(b)}`, over {fmt_int(mean_vertices(a))} to "
+            f"{fmt_int(mean_vertices(b))} vertices) and a CD call {fmt(cd[0], 3)} to {fmt(cd[1], 3)} us: NN's cost "
+            f"per call grows {faster} than CD's. ")

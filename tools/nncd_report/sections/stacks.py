@@ -41,10 +41,34 @@ def peak_judge(pts, x):
 
 peak_judge.claim = lambda x: f"chi first rises with {x}, then converges (its peak inside the range of {x})"
 
+def nn_share_of_total(r):
+    return t_nn(r) / r["time_s"]["total"] if r["time_s"]["total"] > 0 else None
+
+
+def share_judge(sign):
+    """Fig. 5: NN's share of the run has the paper's trend and, read literally ("most of the time"), is
+    above a half at the largest x."""
+    def judge(pts, x):
+        tr = trend(pts, by_point(x), nn_share_of_total)
+        last = pts[-1].mean(nn_share_of_total) if pts else None
+        agrees = tr.sign == sign and last is not None and last > 0.5
+        return agrees, (f"NN's share of the total {tr}, {fmt(100 * last, 2)}% at {x} = {pts[-1].point[x]}"
+                        if last is not None else f"NN's share of the total {tr}")
+    judge.claim = lambda x: f"NN's share of the run {trend_word(sign)} with {x} to most of the time"
+    judge.y, judge.ylabel, judge.slug = nn_share_of_total, "T_NN / total", "nn_share"
+    return judge
+
+
 # (OMPL's experiment, nncd's, figure, x key, x label, group key or None, filter on both, OMPL planner, judge)
 PAIRS = [
-    ("rrt_star_cubicles_open_d_ompl", "rrt_star_cubicles_open_d", "Fig. 4", "d", "d (C-space dimension)", "N", {},
+    ("rrt_star_cubicles_d_ompl", "rrt_star_cubicles_d", "Fig. 4", "d", "d (C-space dimension)", "N", {},
      "RRTstar", trend_judge(PAPER["fig4"]["chi_trend"])),
+    ("rrt_star_cubicles_d_ompl", "rrt_star_cubicles_d", "Fig. 5", "d", "d (C-space dimension)", "N", {},
+     "RRTstar", share_judge(PAPER["fig5"]["nn_share_trend"])),
+    ("rrt_star_cubicles_open_d_ompl", "rrt_star_cubicles_open_d", "Fig. 4 (open rooms)", "d",
+     "d (C-space dimension)", "N", {}, "RRTstar", trend_judge(PAPER["fig4"]["chi_trend"])),
+    ("rrt_star_cubicles_open_d_ompl", "rrt_star_cubicles_open_d", "Fig. 5 (open rooms)", "d",
+     "d (C-space dimension)", "N", {}, "RRTstar", share_judge(PAPER["fig5"]["nn_share_trend"])),
     ("sprm_star_hypercube_ompl", "sprm_star_hypercube", "Fig. 6a", "d", "d", "mu", {"connect": "rnn"},
      "PRMstar (R-NN: nncd's rule at Eq. 1's radius)", peak_judge),
     ("sprm_star_hypercube_ompl", "sprm_star_hypercube", "Fig. 6b", "d", "d", "mu", {"connect": "knn"}, "PRMstar",
@@ -90,12 +114,24 @@ def checker_note(study, ompl_exp, nncd_exp):
     return f"Checker underneath: {names(ompl_exp)} on OMPL's stack, {names(nncd_exp)} on nncd's."
 
 
+def both_differ(differs_on):
+    """Where the claim fails on both stacks, it fails on OMPL's planner and structures too: the paper's own
+    set-up, so not an artefact of nncd's primitives."""
+    both = [g for g in differs_on["nncd"] if g in differs_on["OMPL"]]
+    if not both:
+        return ""
+    at = "" if both == ["every point"] else f" at {', '.join(both)}"
+    return (f"It fails on both stacks{at}: on OMPL's planner, OMPL's GNAT and motion validator too, the paper's "
+            "own set-up, so there the data do not support the claim, whatever nncd's primitives cost. ")
+
+
 def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, where, planner, judge):
     groups = study.values(ompl_exp, group) if group else [None]
-    series, verdicts, words = [], {}, []
+    series, verdicts, words, differs_on = [], {}, [], {}
     for stack, exp in (("nncd", nncd_exp), ("OMPL", ompl_exp)):
         flags, any_runs = [], False
         agreeing, differing = [], []
+        differs_on[stack] = differing
         for g in groups:
             sel = dict(where, **({group: g} if group else {}))
             pts = sorted((p for p in study.of(exp, **sel) if p.runs), key=lambda p: p.point[x])
@@ -106,16 +142,23 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
             agrees, said = judge(pts, x)
             flags.append(agrees)
             words.append(f"{label}: {said}")
-            if pts and group:
-                (agreeing if agrees else differing).append(f"{group} = {g:g}" if isinstance(
-                    g, (int, float)) else f"{group} = {g}")
+            if pts:
+                where_g = (f"{group} = {g:g}" if isinstance(g, (int, float)) else f"{group} = {g}") if group \
+                    else "every point"
+                (agreeing if agrees else differing).append(where_g)
         # The paper's claim, at every group (every N, mu, sequence); where it
         # holds at some groups only, the verdict names them.
         verdicts[stack] = verdict(all(flags) if any_runs else None)
-        if agreeing and differing:
+        if agreeing and differing and group:
             verdicts[stack] = f"**Agrees at {', '.join(agreeing)}; differs at {', '.join(differing)}.**"
     slug = ompl_exp + ("_" + "_".join(str(v) for v in where.values()) if where else "")
-    plot = chi_plot(figures, f"stacks_{slug}", f"{figure}: chi on both stacks ({planner} vs nncd)", xlabel, series)
+    if hasattr(judge, "y"):  # a claim about another quantity than chi: plot that one
+        plot = chi_plot(figures, f"stacks_{slug}_{judge.slug}",
+                        f"{figure}: {judge.ylabel} on both stacks ({planner} vs nncd)", xlabel, series, y=judge.y,
+                        ylabel=judge.ylabel)
+    else:
+        plot = chi_plot(figures, f"stacks_{slug}", f"{figure}: chi on both stacks ({planner} vs nncd)", xlabel,
+                        series)
     # Matched points: the same point key on both stacks.
     rows, work, cd_cost, nn_cost, chis = [], [], [], [], []
     order = (lambda p: (str_sort(p.point.get(group)), str_sort(p.point[x]))) if group else \
@@ -158,7 +201,8 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
         body.append(
             f"**Paper vs both stacks ({figure}).** The paper: {judge.claim(x)}. "
             f"Ours: {'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: "
-            f"{verdicts['OMPL']} OMPL's chi is {fmt(chi_r, 2)} times nncd's (median over the points); a CD "
+            f"{verdicts['OMPL']} " + both_differ(differs_on) + f"OMPL's chi is {fmt(chi_r, 2)} times nncd's "
+            f"(median over the points); a CD "
             f"call costs {fmt(cd_r, 2)} times and an NN call {fmt(nn_r, 2)} times nncd's there. The difference "
             f"comes from {source}.")
     return body, verdicts
@@ -180,7 +224,7 @@ def lazy_pair_section(study, ompl_exp, nncd_exp, figure, planner):
     """Fig. 9b's claim on both stacks: K-NN's time over the heuristic's to the paper's level (1.28 x the best
     cost either stack found on the scene; at the common level where a scheme does not reach it), per scene."""
     scenarios = study.values(ompl_exp, "scenario")
-    flags, words, rows = {"nncd": [], "OMPL": []}, [], []
+    flags, words, rows, differs_on = {"nncd": [], "OMPL": []}, [], [], {"nncd": [], "OMPL": []}
     for scenario in scenarios:
         optimum = best_cost(study, [ompl_exp, nncd_exp, "lazy_sprm_star_cost_eta"], scenario)
         for stack, exp in (("nncd", nncd_exp), ("OMPL", ompl_exp)):
@@ -188,6 +232,8 @@ def lazy_pair_section(study, ompl_exp, nncd_exp, figure, planner):
             decisive = decisive_ratio(sm)
             if decisive is not None:
                 flags[stack].append(decisive >= AGREES_AT)
+                if decisive < AGREES_AT:
+                    differs_on[stack].append(f"`{scenario}`")
             rows.append([f"`{scenario}`", stack, fmt(sm["paper_level"], 4),
                          *[fmt_seconds(sm["paper_times"][c]) if sm["paper_times"][c] is not None else "not reached"
                            for c, *_ in SCHEMES], fmt(sm["paper_ratio"], 3), fmt(sm["ratio"], 3),
@@ -210,7 +256,8 @@ def lazy_pair_section(study, ompl_exp, nncd_exp, figure, planner):
                    *[f"edges per vertex: {label}" for _, label, *_ in SCHEMES]], rows)]
     if rows:
         body.append(f"**Paper vs both stacks ({figure}).** The paper: {PAPER['fig9b']['claim']} Ours: "
-                    f"{'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: {verdicts['OMPL']}")
+                    f"{'; '.join(words)}. nncd's stack: {verdicts['nncd']} OMPL's stack: {verdicts['OMPL']} "
+                    + both_differ(differs_on))
     return body, verdicts
 
 
