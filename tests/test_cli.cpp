@@ -898,13 +898,7 @@ TEST(CliPlanOmplStack, EveryOmplPlannerRunsProfiledAndItsPathIsValid) {
     EXPECT_GT(json["time_s"]["nn_total"].get<double>(), 0.0);
     EXPECT_GT(json["time_s"]["cd"].get<double>(), 0.0);
     ASSERT_TRUE(json["solved"].get<bool>());
-    PlannerResult result;
-    result.solved = true;
-    result.cost = json["cost"].get<double>();
-    result.path = json["path"].get<std::vector<std::vector<double>>>();
-    PlannerOptions options;
-    options.spacing = MotionSpacing::resolution(0.01);
-    testing_planners::expect_valid_path(problem, options, result);
+    expect_recorded_path_valid(json, problem.name, 0.01);
   }
 }
 
@@ -956,13 +950,7 @@ TEST(CliPlanOmplStack, RoadmapPlannersTakeEq1sRadiusAndTheHeuristic) {
     EXPECT_GE(rnn["counts"]["rnn"].get<long>(), 402);
     EXPECT_GT(rnn["edges"].get<long>(), 0);
     ASSERT_TRUE(rnn["solved"].get<bool>());
-    PlannerResult result;
-    result.solved = true;
-    result.cost = rnn["cost"].get<double>();
-    result.path = rnn["path"].get<std::vector<std::vector<double>>>();
-    PlannerOptions options;
-    options.spacing = MotionSpacing::resolution(0.01);
-    testing_planners::expect_valid_path(problem, options, result);
+    expect_recorded_path_valid(rnn, problem.name, 0.01);
     const auto wide = plan({"--connect", "rnn", "--eta", "2"});
     EXPECT_EQ(wide["eta"].get<double>(), 2.0);
     EXPECT_GT(wide["edges"].get<long>(), rnn["edges"].get<long>());
