@@ -18,7 +18,7 @@ function(nncd_test name)
   endif()
 endfunction()
 
-# The tests that run OMPL's LazyPRMstar: full allocation stacks, so that
+# The tests that run OMPL's LazyPRMstar (test_cli, test_ompl): full allocation stacks, so that
 # ci/lsan.supp can name OMPL 1.5.2's LazyPRM leak (ASAN_OPTIONS is read by
 # asan builds only).
 set(NNCD_FULL_STACKS "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0")
@@ -110,7 +110,7 @@ nncd_test(test_profile test_profile.cpp)
 target_link_libraries(test_profile PRIVATE nncd::profile nncd::nn_factory nncd::scenario)
 
 if(TARGET nncd::ompl)
-  nncd_test(test_ompl test_ompl.cpp test_ompl_radius_connection.cpp)
+  nncd_test(test_ompl test_ompl.cpp test_ompl_radius_connection.cpp ENVIRONMENT ${NNCD_FULL_STACKS})
   target_link_libraries(test_ompl PRIVATE nncd::ompl)
   # nncd's checker in OMPL against FCL as OMPL.app calls it (the peer header).
   nncd_test(test_ompl_collision test_ompl_collision.cpp alloc_counter.cpp)
