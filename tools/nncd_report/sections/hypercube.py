@@ -55,18 +55,18 @@ def section_hypercube(study, figures):
     for label, xp in curves["rnn"]:
         pk = peak([(x, p.mean(chi)) for x, p in xp if p.runs])
         if pk is not None:
-            peaks[label] = (pk.x, pk.value, pk.inside)
+            peaks[label] = pk
             words.append(f"{label}: {peak_words(pk, 'd')}")
     if len(peaks) >= 2:
-        tops = [v[1] for v in peaks.values()]
-        locs = [v[0] for v in peaks.values()]
+        tops = [v.value for v in peaks.values()]
+        locs = [v.x for v in peaks.values()]
         rises = all(b > a for a, b in zip(tops, tops[1:]))
         moves = all(b >= a for a, b in zip(locs, locs[1:])) and locs[-1] > locs[0]
         words.append(f"the peak value {'rises' if rises else 'does not rise'} with mu and its d "
                      f"{'moves up' if moves else 'does not move up'}")
     rnn_agree = None
     if peaks:
-        interior = sum(v[2] for v in peaks.values())
+        interior = sum(v.inside for v in peaks.values())
         rnn_agree = interior >= (len(peaks) + 1) // 2
     knn_trends = [(label, trend([p for _, p in xp if p.runs], by_point("d"), chi)) for label, xp in curves["knn"]]
     higher = []
