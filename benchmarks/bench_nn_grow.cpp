@@ -7,7 +7,8 @@
 // fifth of the extent, as OMPL's RRTstar clamps it), then s_i is inserted.
 // Step 0 inserts only. One iteration is a whole growth, the time of n steps.
 // Every backend that inserts one at a time runs it: nncd's, OMPL's GNAT and
-// nanoflann's dynamic (logarithmic) index.
+// nanoflann's dynamic (logarithmic) index; and auto_scan, auto held to its
+// scan, for tools/calibrate_auto.py.
 //
 // Counters per step: dist_evals, nodes_visited, reported (from one growth
 // apart from the timed ones, so they do not depend on the iteration count).
@@ -39,7 +40,7 @@ bool worth_growing(const std::string& backend, const std::string& spec, int n) {
   const NnBackendEntry* entry = nn_backends().find(backend);  // nullptr: a peer
   if (entry != nullptr && entry->info.has("rebuilds")) return n <= 1000;
   if (n <= 10000) return true;
-  const bool scans = entry != nullptr && entry->info.has("scan");
+  const bool scans = backend == kAutoScan || (entry != nullptr && entry->info.has("scan"));
   return !scans && dimension_of(parse_space_spec(spec).atoms()) <= 6;
 }
 
@@ -89,16 +90,24 @@ void run_grow(benchmark::State& state, const std::string& backend, const std::st
 // (nncd's by their capabilities; the peers, OMPL's GNAT and nanoflann's
 // dynamic index, all do), not the all-pairs baselines.
 bool grows(const std::string& backend, const std::string& spec) {
+  // auto's scan bounds states first only where a space has an SO(3) atom.
+  if (backend == kAutoScan) return spec.find("SO3") != std::string::npos || spec.find("SE3") != std::string::npos;
   if (!rnn_baseline_of(backend).empty()) return false;
   if (const NnBackendEntry* entry = nn_backends().find(backend))
     if (!(entry->info.has("insert") && entry->info.has("nearest") && entry->info.has("within"))) return false;
   return backend_applies(backend, spec, true);
 }
 
+std::vector<std::string> grow_backends() {
+  std::vector<std::string> all = bench_backends();
+  all.push_back(kAutoScan);
+  return all;
+}
+
 const bool registered = [] {
   for (const std::string& spec : kGrowSpaces)
     for (int n : kGrowSizes)
-      for (const std::string& backend : bench_backends()) {
+      for (const std::string& backend : grow_backends()) {
         if (!grows(backend, spec) || !worth_growing(backend, spec, n)) continue;
         const std::string name = "NN_Grow/" + backend + "/" + spec + "/n:" + std::to_string(n);
         benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {

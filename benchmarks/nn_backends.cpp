@@ -44,6 +44,11 @@ std::unique_ptr<NearestNeighbors> make_bench_index(const std::string& backend, c
     using S = std::decay_t<decltype(space)>;
     if (backend == "ompl_gnat") return std::make_unique<peers::OmplGnatIndex<S>>(space, data.data, data.spec);
     if (backend == "nanoflann") return std::make_unique<peers::NanoflannIndex>(space.state_size(), data.data);
+    if (backend == kAutoScan) {  // auto that never tries a tree: its bounded scan alone
+      ComponentOptions scan_only;
+      scan_only.set("min_tree_size", 1 << 30);
+      return make_index("auto", space, data.data, scan_only);
+    }
     if (const std::string base = rnn_baseline_of(backend); !base.empty())
       return std::make_unique<RnnAllPairs>(make_index(base, space, data.data));
     // A backend built for one radius (random_grid) is built for the one it answers.

@@ -16,6 +16,10 @@ namespace nncd::bench {
 /// n R-NN queries, the baseline the join must beat), then the peers.
 const std::vector<std::string>& bench_backends();
 
+/// `auto` held to its scan (no trial tree): NN_Grow's row from which
+/// tools/calibrate_auto.py prices the scan's bounding pass.
+inline const std::string kAutoScan = "auto_scan";
+
 /// The backend under a "<name>_rnn" baseline, or empty for any other name.
 std::string rnn_baseline_of(const std::string& bench_backend);
 

@@ -126,9 +126,8 @@ if(NOT NNCD_SANITIZE)
   add_test(NAME report COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_report.py --nncd $<TARGET_FILE:nncd>)
   # tools/study.py + nncd merge + report: shards merge to the unsharded run.
   add_test(NAME study COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_study.py --nncd $<TARGET_FILE:nncd>)
-  # tools/calibrate_auto.py: the auto backend's crossover fitted from synthetic NN_Grow rows.
-  add_test(NAME calibrate_auto COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_calibrate_auto.py
-                                       --nncd $<TARGET_FILE:nncd>)
+  # tools/calibrate_auto.py: the auto backend's prices fitted from synthetic NN_Grow rows.
+  add_test(NAME calibrate_auto COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/test_calibrate_auto.py)
 endif()
 
 # The Python package (python/), by pytest, against the C++ library and the

@@ -1,18 +1,19 @@
 #!/usr/bin/env python3
-"""tools/calibrate_auto.py on synthetic NN_Grow rows with known crossovers:
+"""tools/calibrate_auto.py on synthetic NN_Grow rows with known prices:
 
-- step costs of scan and tree cross at a chosen n in each space; the tool
-  finds each crossover within the interpolation's error and fits the model
-  n*(d) = scale * 2^(exponent d) through them;
-- a space where the tree wins at every size is reported, not fitted;
-- bad input (no rows, a file that is not JSON) exits non-zero naming it.
+- rows whose times are made from chosen prices (a distance's time per
+  space; a node visit costing plane or box node cost / (state size + 6)
+  distances; the bounded scan's pass bound_cost per state): the tool
+  recovers each price, per kind, as the median over its rows;
+- rows below --min-n are left out, a row without linear's counters is
+  reported as skipped;
+- bad input (no rows, a file that is not JSON, a space it cannot read)
+  exits non-zero naming it.
 
-  test_calibrate_auto.py --nncd build/bin/nncd
+  test_calibrate_auto.py
 """
 
-import argparse
 import json
-import math
 import os
 import subprocess
 import sys
@@ -20,24 +21,30 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.path.join(ROOT, "tools", "calibrate_auto.py")
-SIZES = [100, 300, 1000, 3000, 10000]
+PLANE, BOX, BOUND = 120.0, 45.0, 0.3
+# space: (state size, ns per distance, kd dist_evals and nodes per step)
+SPACES = {"R3": (3, 2.5, 40, 20), "R9": (9, 3.5, 600, 200), "SE3": (7, 20.0, 60, 30),
+          "SE3^2": (14, 40.0, 150, 60), "SO3": (4, 15.0, 50, 25)}
 
 
-def growth(step_cost, n):
-    """T(n) of a growth whose step at size i costs step_cost(i)."""
-    return sum(step_cost(i) for i in range(1, n))
-
-
-def rows(spec, crossover):
-    # A scan step costs i, a tree step sqrt(crossover i): they meet at
-    # i = crossover.
+def rows(spec, n, skew=1.0):
+    size, dist_ns, kd_evals, kd_nodes = SPACES[spec]
+    lin_evals = float(n)  # a scan step passes over about n states (two queries at n / 2)
+    node = (BOX if "SO3" in spec or "SE3" in spec else PLANE) / (size + 6.0)
+    steps = {
+        "linear": (dist_ns * lin_evals, lin_evals, 0.0),
+        "kd_tree": (dist_ns * (kd_evals + node * kd_nodes) * skew, kd_evals, kd_nodes),
+        "auto_scan": (dist_ns * (5.0 + BOUND * lin_evals), 5.0, 0.0),
+    }
     out = []
-    for n in SIZES:
-        for backend, cost in (("linear", lambda i: float(i)), ("kd_tree", lambda i: math.sqrt(crossover * i))):
-            for rep in range(3):
-                name = f"NN_Grow/{backend}/{spec}/n:{n}"
-                out.append({"name": name, "run_name": name, "run_type": "iteration", "repetition_index": rep,
-                            "real_time": growth(cost, n) * (1 + 0.001 * rep), "time_unit": "ns"})
+    for backend, (ns_per_step, evals, nodes) in steps.items():
+        if backend == "auto_scan" and not spec.startswith("SE3"):
+            continue
+        for rep in range(3):
+            name = f"NN_Grow/{backend}/{spec}/n:{n}"
+            out.append({"name": name, "run_name": name, "run_type": "iteration", "repetition_index": rep,
+                        "real_time": ns_per_step * n * (1 + 0.001 * rep) / 1e6, "time_unit": "ms",
+                        "dist_evals": evals, "nodes_visited": nodes})
     return out
 
 
@@ -46,46 +53,65 @@ def run(args):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--nncd", required=True)
-    nncd = ap.parse_args().nncd
     failures = []
 
     def check(cond, what):
         if not cond:
             failures.append(what)
 
-    # d = 3 and d = 6 with crossovers 400 and 2,000: exponent log2(5) / 3.
-    bench = {"benchmarks": rows("R3", 400) + rows("R6", 2000) + rows("R2", 50)}
+    bench = {"benchmarks": []}
+    for spec in SPACES:
+        for n in (1000, 3000):
+            bench["benchmarks"] += rows(spec, n)
+    bench["benchmarks"] += rows("R3", 100, skew=50.0)  # below --min-n: would spoil the median if read
+    no_counters = rows("R9", 10000)
+    for row in no_counters:
+        row.pop("dist_evals")
+    bench["benchmarks"] += no_counters
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "grow.json")
         with open(path, "w") as f:
             json.dump(bench, f)
-        res = run([path, "--nncd", nncd])
+        res = run([path])
         check(res.returncode == 0, f"exit {res.returncode}: {res.stderr}")
-        table = {line.split()[0]: line.split() for line in res.stdout.splitlines() if line.startswith("R")}
-        for spec, want in (("R3", 400), ("R6", 2000)):
-            got = float(table.get(spec, [0, 0, "nan"])[2])
-            check(abs(math.log(got / want)) < math.log(1.5), f"{spec}: crossover {got}, expected about {want}")
-        check("tree wins at every size" in " ".join(table.get("R2", [])), f"R2 not reported as below: {res.stdout}")
+        check("R9          10000  skipped" in res.stdout, f"R9 n=10000 not reported as skipped: {res.stdout}")
+        check(not any(line.split()[:2] == ["R3", "100"] for line in res.stdout.splitlines()),
+              f"R3 n=100 priced below --min-n: {res.stdout}")
         option = [line for line in res.stdout.splitlines() if line.startswith("--nn-option")]
         check(len(option) == 1, f"no options line: {res.stdout}")
         if option:
-            values = dict(part.split("=") for part in option[0].split() if "=" in part)
-            exponent, scale = float(values["crossover_exponent"]), float(values["crossover_scale"])
-            check(abs(exponent - math.log2(5) / 3) < 0.15, f"exponent {exponent}")
-            check(abs(math.log(scale * 2 ** (exponent * 3) / 400)) < math.log(1.5), f"scale {scale} at d = 3")
+            values = {k: float(v) for k, v in (part.split("=") for part in option[0].split() if "=" in part)}
+            for name, want in (("plane_node_cost", PLANE), ("box_node_cost", BOX), ("bound_cost", BOUND)):
+                got = values.get(name, float("nan"))
+                check(abs(got - want) < 0.01 * want, f"{name}: {got}, expected {want}")
+
+        euclidean_only = os.path.join(tmp, "r3.json")
+        with open(euclidean_only, "w") as f:
+            json.dump({"benchmarks": rows("R3", 1000)}, f)
+        res = run([euclidean_only])
+        check(res.returncode == 0 and "box_node_cost: no rows of its kind" in res.stdout,
+              f"R3 only: {res.returncode} {res.stdout}")
 
         empty = os.path.join(tmp, "empty.json")
         with open(empty, "w") as f:
             json.dump({"benchmarks": []}, f)
-        res = run([empty, "--nncd", nncd])
+        res = run([empty])
         check(res.returncode != 0 and "no NN_Grow" in res.stderr, f"empty: {res.returncode} {res.stderr}")
         bad = os.path.join(tmp, "bad.json")
         with open(bad, "w") as f:
             f.write("{not json")
-        res = run([bad, "--nncd", nncd])
+        res = run([bad])
         check(res.returncode != 0 and "bad.json" in res.stderr, f"bad json: {res.returncode} {res.stderr}")
+        odd = os.path.join(tmp, "odd.json")
+        name = "NN_Grow/linear/Q7/n:1000"
+        with open(odd, "w") as f:
+            json.dump({"benchmarks": [{"name": name, "run_name": name, "real_time": 1.0, "time_unit": "ms",
+                                       "dist_evals": 10.0, "nodes_visited": 0.0},
+                                      {"name": name.replace("linear", "kd_tree"),
+                                       "run_name": name.replace("linear", "kd_tree"), "real_time": 1.0,
+                                       "time_unit": "ms", "dist_evals": 10.0, "nodes_visited": 3.0}]}, f)
+        res = run([odd])
+        check(res.returncode != 0 and "Q7" in res.stderr, f"unreadable space: {res.returncode} {res.stderr}")
 
     for f in failures:
         print("FAIL:", f)

@@ -1,8 +1,10 @@
-// auto against the linear oracle on every space, on each side of its
-// crossover and across it (grown by insertion past n*), and the crossover
-// itself: where the kd-tree takes over, that it never moves back, and that
-// the work of either structure is counted as auto's. And the lower bounds
-// its scan skips states by (scan_bounds.hpp), on every space.
+// auto against the linear oracle on every space: before any trial, while a
+// trial tree answers, once it has won and once it has lost (grown by
+// insertion across trials, and batch-built); the trial itself: that it
+// decides from counted work, on the data (not on d alone), the same way
+// every run, that a won tree stays and a lost one is tried again at twice
+// the size, and that either structure's work is counted as auto's. And the
+// lower bounds its scan skips states by (scan_bounds.hpp), on every space.
 
 #include <gtest/gtest.h>
 
@@ -19,22 +21,42 @@
 namespace nncd {
 namespace {
 
-test::Backend auto_maker(double crossover_scale, int min_tree_size) {
+// A trial from min_tree_size states on; node_cost 0 makes the tree win
+// every trial, 1e6 lose every one.
+test::Backend auto_maker(double node_cost, int min_tree_size, int probe_queries = 5) {
   ComponentOptions options;
-  options.set("crossover_scale", crossover_scale).set("min_tree_size", min_tree_size).set("leaf_size", 3);
+  options.set("plane_node_cost", node_cost)
+      .set("box_node_cost", node_cost)
+      .set("min_tree_size", min_tree_size)
+      .set("probe_queries", probe_queries)
+      .set("leaf_size", 3);
   return test::backend_maker("auto", options);
+}
+
+AutoOptions options_of(double node_cost, int min_tree_size, int probe_queries) {
+  AutoOptions o;
+  o.min_tree_size = min_tree_size;
+  o.probe_queries = probe_queries;
+  o.plane_node_cost = o.box_node_cost = node_cost;
+  return o;
 }
 
 class AutoOracle : public ::testing::TestWithParam<std::string> {};
 
-// n* = 100 < n: batch-built as a tree, and grown across n* by insertion.
-TEST_P(AutoOracle, AboveTheCrossover) {
-  test::expect_matches_oracle(GetParam(), auto_maker(1e-9, 100), {.n = 300, .seed = 3});
-  test::expect_matches_oracle(GetParam(), auto_maker(1e-9, 100), {.n = 300, .seed = 4, .incremental = true});
+// The tree wins its first trial (at 100 states, batch-built or grown).
+TEST_P(AutoOracle, TreeWinsItsTrial) {
+  test::expect_matches_oracle(GetParam(), auto_maker(0.0, 100), {.n = 300, .seed = 3});
+  test::expect_matches_oracle(GetParam(), auto_maker(0.0, 100), {.n = 300, .seed = 4, .incremental = true});
 }
-// n* far above n: the scan answers throughout.
-TEST_P(AutoOracle, BelowTheCrossover) {
-  test::expect_matches_oracle(GetParam(), auto_maker(1e9, 100), {.n = 300, .seed = 5, .incremental = true});
+// The tree loses every trial (at 20, 40, 80, 160 states): the scan answers
+// between them, each trial tree while it lasts.
+TEST_P(AutoOracle, TreeLosesEveryTrial) {
+  test::expect_matches_oracle(GetParam(), auto_maker(1e6, 20), {.n = 300, .seed = 5, .incremental = true});
+  test::expect_matches_oracle(GetParam(), auto_maker(1e6, 20), {.n = 300, .seed = 6});
+}
+// The oracle's queries all land inside one long trial.
+TEST_P(AutoOracle, OnTrialThroughout) {
+  test::expect_matches_oracle(GetParam(), auto_maker(1e6, 50, 1 << 20), {.n = 300, .seed = 7, .incremental = true});
 }
 
 // On the oracle's hard data (duplicates, both quaternion sheets, the SO(2)
@@ -90,51 +112,160 @@ INSTANTIATE_TEST_SUITE_P(AllSpaces, AutoOracle, ::testing::ValuesIn(test::oracle
   return name;
 });
 
-TEST(AutoIndex, CrossoverFollowsTheModel) {
-  const auto n_star = [](double scale, double exponent, int floor, int d) {
-    return auto_crossover(
-        {.crossover_scale = scale, .crossover_exponent = exponent, .min_tree_size = floor, .tree = {}}, d);
-  };
-  EXPECT_EQ(n_star(375, 0.5, 150, 2), 750u);
-  EXPECT_EQ(n_star(375, 0.5, 150, 6), 3000u);
-  EXPECT_EQ(n_star(1, 0.5, 150, 2), 150u);                // the floor
-  EXPECT_EQ(n_star(1e12, 4, 1, 200), std::size_t(1e15));  // no overflow
-  EXPECT_EQ(n_star(52, 0.87, 150, 9), std::size_t(std::ceil(52 * std::exp2(0.87 * 9))));
+std::vector<double> uniform_states(const RealVector& space, int n, std::uint64_t seed, int free_coordinates) {
+  Rng rng(seed);
+  std::vector<double> x(space.state_size()), out;
+  for (int i = 0; i < n; ++i) {
+    space.sample(rng, x.data());
+    for (int c = free_coordinates; c < space.state_size(); ++c) x[c] = 0.5;  // a flat set
+    out.insert(out.end(), x.begin(), x.end());
+  }
+  return out;
 }
 
-TEST(AutoIndex, MovesToTheTreeAtTheCrossoverAndStays) {
+struct Grown {
+  std::string structure;
+  NnStats stats;
+  std::size_t next_trial;
+};
+
+// RRT*'s pattern (nearest, then R-NN, then insert) on the states given.
+Grown grow(const RealVector& space, const std::vector<double>& states, AutoOptions options, double r) {
+  StateStore store(space.state_size());
+  const int n = int(states.size()) / space.state_size();
+  for (int i = 0; i < n; ++i) store.add(states.data() + i * space.state_size());
+  AutoIndex<RealVector> index(space, store, options);
+  std::vector<Neighbor> near;
+  for (Id id = 0; id < Id(n); ++id) {
+    if (id > 0) {
+      EXPECT_TRUE(index.nearest(store[id]).has_value());
+      index.within(store[id], r, near);
+    }
+    index.insert(id);
+  }
+  return {index.structure(), index.stats(), index.next_trial()};
+}
+
+// The same space, size and queries: the tree is kept on states that fill 3
+// of the 16 coordinates, where it prunes as in R^3, and dropped on states
+// that fill all 16, where a query visits most leaves. A crossover from d
+// alone gets one of them wrong.
+TEST(AutoIndex, DecidesOnTheData) {
+  const RealVector space(16);
+  const AutoOptions defaults;
+  const Grown flat = grow(space, uniform_states(space, 3000, 1, 3), defaults, 0.05);
+  const Grown full = grow(space, uniform_states(space, 3000, 1, 16), defaults, 0.3);
+  EXPECT_EQ(flat.structure, "kd_tree");
+  EXPECT_EQ(flat.next_trial, 0u);
+  EXPECT_EQ(full.structure, "linear");
+  EXPECT_GT(full.next_trial, 3000u);  // tried at 150, 300, ..., 2400; next at 4800
+  EXPECT_LT(flat.stats.dist_evals * 5, full.stats.dist_evals);
+  // The same run, the same choice and the same work (counted, not timed).
+  const Grown again = grow(space, uniform_states(space, 3000, 1, 16), defaults, 0.3);
+  EXPECT_EQ(again.structure, full.structure);
+  EXPECT_EQ(again.stats.dist_evals, full.stats.dist_evals);
+  EXPECT_EQ(again.stats.nodes_visited, full.stats.nodes_visited);
+}
+
+TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   const RealVector space(3);
   StateStore store(space.state_size());
   Rng rng(7);
   std::vector<double> x(3);
-  for (int i = 0; i < 40; ++i) {
+  for (int i = 0; i < 100; ++i) {
     space.sample(rng, x.data());
     store.add(x.data());
   }
-  AutoIndex<RealVector> index(space, store,
-                              {.crossover_scale = 1e-9, .crossover_exponent = 1, .min_tree_size = 20, .tree = {}});
-  ASSERT_EQ(index.crossover(), 20u);
-  for (Id id = 0; id < 19; ++id) index.insert(id);
-  EXPECT_EQ(index.structure(), "linear");
-  index.reset_stats();
-  index.nearest(store[0]);
-  EXPECT_EQ(index.stats().dist_evals, 19u);  // the scan's work, counted as auto's
-  index.insert(19);
-  EXPECT_EQ(index.structure(), "kd_tree");
-  EXPECT_EQ(index.size(), 20u);
-  index.reset_stats();
-  EXPECT_EQ(index.nearest(store[3])->id, 3u);
-  EXPECT_GT(index.stats().dist_evals, 0u);  // the tree's, counted as auto's
-  EXPECT_LT(index.stats().dist_evals, 20u);
-  for (Id id = 0; id < 15; ++id) EXPECT_TRUE(index.remove(id));
-  EXPECT_EQ(index.structure(), "kd_tree");  // never moves back
-  EXPECT_EQ(index.size(), 5u);
-  index.clear();
-  EXPECT_EQ(index.structure(), "linear");
-  std::vector<Id> all(40);
-  for (Id id = 0; id < 40; ++id) all[id] = id;
+  // The tree wins: a trial at 20 states, decided after 3 queries.
+  AutoIndex<RealVector> wins(space, store, options_of(0.0, 20, 3));
+  for (Id id = 0; id < 19; ++id) wins.insert(id);
+  EXPECT_EQ(wins.structure(), "linear");
+  EXPECT_FALSE(wins.on_trial());
+  wins.reset_stats();
+  wins.nearest(store[0]);
+  EXPECT_EQ(wins.stats().dist_evals, 19u);  // the scan's work, counted as auto's
+  wins.insert(19);
+  EXPECT_TRUE(wins.on_trial());
+  EXPECT_EQ(wins.structure(), "linear");  // not settled while on trial
+  wins.reset_stats();
+  EXPECT_EQ(wins.nearest(store[3])->id, 3u);
+  EXPECT_GT(wins.stats().dist_evals, 0u);  // the trial tree's, counted as auto's
+  EXPECT_LT(wins.stats().dist_evals, 20u);
+  EXPECT_GT(wins.stats().nodes_visited, 0u);
+  wins.insert(20);  // inserts reach the trial tree too
+  EXPECT_EQ(wins.nearest(store[20])->id, 20u);
+  EXPECT_TRUE(wins.remove(20));                 // and removals
+  EXPECT_NE(wins.nearest(store[20])->id, 20u);  // the third query ends the trial
+  EXPECT_FALSE(wins.on_trial());
+  EXPECT_EQ(wins.structure(), "kd_tree");
+  EXPECT_EQ(wins.next_trial(), 0u);
+  for (Id id = 0; id < 15; ++id) EXPECT_TRUE(wins.remove(id));
+  EXPECT_EQ(wins.structure(), "kd_tree");  // never moves back
+  EXPECT_EQ(wins.size(), 5u);
+  wins.clear();
+  EXPECT_EQ(wins.structure(), "linear");
+  EXPECT_EQ(wins.next_trial(), 20u);
+
+  // The tree loses: dropped after its 3 queries, tried again at 40.
+  AutoIndex<RealVector> loses(space, store, options_of(1e6, 20, 3));
+  for (Id id = 0; id < 20; ++id) loses.insert(id);
+  EXPECT_TRUE(loses.on_trial());
+  for (int q = 0; q < 3; ++q) loses.nearest(store[q]);
+  EXPECT_FALSE(loses.on_trial());
+  EXPECT_EQ(loses.structure(), "linear");
+  EXPECT_EQ(loses.next_trial(), 40u);
+  loses.reset_stats();
+  loses.nearest(store[0]);
+  EXPECT_EQ(loses.stats().dist_evals, 20u);
+  EXPECT_EQ(loses.stats().nodes_visited, 0u);  // the scan again
+  for (Id id = 20; id < 40; ++id) loses.insert(id);
+  EXPECT_TRUE(loses.on_trial());
+
+  // Batch-built: the trial starts with the build.
+  std::vector<Id> all(100);
+  for (Id id = 0; id < 100; ++id) all[id] = id;
+  AutoIndex<RealVector> built(space, store, options_of(0.0, 20, 3));
+  built.build(all);
+  EXPECT_TRUE(built.on_trial());
+  AutoIndex<RealVector> small(space, store, options_of(0.0, 200, 3));
+  small.build(all);
+  EXPECT_FALSE(small.on_trial());
+  EXPECT_EQ(small.next_trial(), 200u);
+}
+
+// A self-join on trial is decided before it runs, by radius queries at
+// indexed states; on either structure its pairs are the scan's.
+TEST(AutoIndex, SelfJoinOnTrialDecidesFirst) {
+  const RealVector space(3);
+  StateStore store(space.state_size());
+  Rng rng(8);
+  std::vector<double> x(3);
+  for (int i = 0; i < 400; ++i) {
+    space.sample(rng, x.data());
+    store.add(x.data());
+  }
+  std::vector<Id> all(400);
+  for (Id id = 0; id < 400; ++id) all[id] = id;
+  LinearIndex<RealVector> linear(space, store);
+  linear.build(all);
+  std::vector<NeighborPair> expected, pairs;
+  linear.all_pairs_within(0.15, expected);
+  ASSERT_FALSE(expected.empty());
+  for (double node_cost : {0.0, 1e6}) {
+    AutoIndex<RealVector> index(space, store, options_of(node_cost, 100, 8));
+    index.build(all);
+    ASSERT_TRUE(index.on_trial());
+    index.all_pairs_within(0.15, pairs);
+    EXPECT_FALSE(index.on_trial());
+    EXPECT_EQ(index.structure(), node_cost == 0.0 ? "kd_tree" : "linear");
+    EXPECT_EQ(pairs, expected);
+  }
+  // With the default costs the tree wins in R^3 at 400 states.
+  AutoIndex<RealVector> index(space, store);
   index.build(all);
+  index.all_pairs_within(0.15, pairs);
   EXPECT_EQ(index.structure(), "kd_tree");
+  EXPECT_EQ(pairs, expected);
 }
 
 // A product space scans with lower bounds from kPrefilterSize states on:
@@ -149,7 +280,7 @@ TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
     space.sample(rng, x.data());
     store.add(x.data());
   }
-  AutoIndex<SE3> index(space, store, {.crossover_scale = 1e9, .crossover_exponent = 1, .min_tree_size = 1, .tree = {}});
+  AutoIndex<SE3> index(space, store, options_of(0.0, 1 << 30, 1));
   for (Id id = 0; id < n; ++id) index.insert(id);
   std::vector<Neighbor> all;
   index.within(store[0], 2.0 * space.extent(), all);

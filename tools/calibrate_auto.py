@@ -1,42 +1,75 @@
 #!/usr/bin/env python3
-"""Fits the `auto` NN backend's crossover to this machine from bench's NN_Grow.
+"""Fits the `auto` NN backend's cost model to this machine from bench's NN_Grow.
 
-`auto` (lib/include/nncd/nn/auto_index.hpp) scans linearly while the index
-holds fewer than n*(d) = max(min_tree_size, crossover_scale *
-2^(crossover_exponent d)) states and answers from a kd-tree above. This tool
-reads a Google Benchmark JSON of the NN_Grow family (the RRT* access pattern
-from an empty index) with the linear and kd_tree rows at two or more sizes
-per space, finds for each space the size where a kd-tree step becomes cheaper
-than a scan step, and fits the model's two parameters to those sizes:
+`auto` (lib/include/nncd/nn/auto_index.hpp) scans, and from min_tree_size
+states tries a kd-tree: the tree stays if its counted work on the next
+queries, dist_evals + nodes_visited * node_cost / (state size + 6), is below
+what the scan would have counted, n states per query (bound_cost * n where
+the scan bounds states first: products with an SO(3) atom). Its three
+prices are in distance evaluations, so they do not depend on how fast the
+machine is, only on how its costs relate. This tool reads a Google Benchmark
+JSON of the NN_Grow family (RRT*'s pattern from an empty index: nearest,
+R-NN, insert) with the linear, kd_tree and auto_scan (auto held to its scan)
+rows and their counters, and prices each row:
 
-  build/bin/bench --benchmark_filter='NN_Grow/(linear|kd_tree)/(R3|R6|R9|SO3|SE3)/n:[0-9]{3,5}$' \\
+  D          = linear's time per step / its distance evaluations per step
+  node cost  = (kd_tree's time per step / D - its dist_evals) / its nodes_visited
+               * (state size + 6)
+  bound_cost = (auto_scan's time per step / D - its dist_evals)
+               / linear's dist_evals (the states a scan step passes over)
+
+then takes the median of each over the rows of its kind: plane_node_cost
+over spaces without SO(3) (split-plane bounds), box_node_cost over spaces
+with it (tight boxes), bound_cost over products with SO(3). Rows below
+--min-n states are left out (a growth that small is mostly the first,
+nearly empty steps).
+
+  build/bin/bench --benchmark_filter='NN_Grow/(linear|kd_tree|auto_scan)/(R3|R6|R9|R16|SE3|SE3\\^2|SE3\\^4)/n:(1000|3000)$' \\
       --benchmark_min_time=0.05 --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true \\
       --benchmark_out=grow.json --benchmark_out_format=json
-  tools/calibrate_auto.py grow.json --nncd build/bin/nncd
+  tools/calibrate_auto.py grow.json
 
-The cost of one step at size n is the marginal time of a growth, (T(n2) -
-T(n1)) / (n2 - n1) between consecutive sizes, taken at the geometric middle
-of the two; the crossover is where log(kd step / scan step) crosses zero,
-interpolated in log n. A space where one structure wins at every size bounds
-the crossover only and is reported but not fitted. Prints the per-space
-crossovers and the options (`--nn-option crossover_scale=... --nn-option
-crossover_exponent=...`); exits 1 when no space has a crossover inside its
-sizes.
+Prints the per-row prices and the options (`--nn-option plane_node_cost=...
+--nn-option box_node_cost=... --nn-option bound_cost=...`); exits 1 when no
+row can be priced.
 """
 import argparse
 import json
-import math
 import re
 import statistics
-import subprocess
 import sys
 
-NAME = re.compile(r"^NN_Grow/(linear|kd_tree)/(.+)/n:(\d+)$")
+NAME = re.compile(r"^NN_Grow/(linear|kd_tree|auto_scan)/(.+)/n:(\d+)$")
 UNIT_NS = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+ATOM = re.compile(r"^(R(\d+)|SO2|SO3|SE2|SE3)(\^(\d+))?$")
+ATOM_SIZE = {"SO2": 1, "SO3": 4, "SE2": 3, "SE3": 7}
+DISTANCE_STEPS = 6.0  # AutoIndex::kDistanceSteps
 
 
-def growth_times(bench):
-    """{spec: {backend: {n: median ns per growth}}} from a bench JSON."""
+def state_size(spec):
+    """Coordinates of a state of an NN_Grow space ("R16", "SE3^4", "R3xSO3")."""
+    total = 0
+    for part in spec.split("x"):
+        m = ATOM.match(part)
+        if not m:
+            raise SystemExit(f"calibrate_auto: space '{spec}': cannot read '{part}' "
+                             "(expected R<d>, SO2, SO3, SE2 or SE3, optionally ^k)")
+        size = int(m.group(2)) if m.group(2) else ATOM_SIZE[m.group(1)]
+        total += size * (int(m.group(4)) if m.group(4) else 1)
+    return total
+
+
+def has_so3(spec):
+    return "SO3" in spec or "SE3" in spec
+
+
+def bounds_first(spec):
+    """Whether auto's scan bounds states first: a product with an SO(3) atom."""
+    return has_so3(spec) and ("SE3" in spec or "x" in spec or "^" in spec)
+
+
+def growth_rows(bench):
+    """{(spec, n): {backend: (median ns per step, dist_evals, nodes_visited)}}."""
     runs = {}
     for b in bench.get("benchmarks", []):
         if b.get("run_type") == "aggregate" or b.get("error_occurred"):
@@ -45,101 +78,68 @@ def growth_times(bench):
         if not m:
             continue
         backend, spec, n = m.group(1), m.group(2), int(m.group(3))
-        ns = b["real_time"] * UNIT_NS[b.get("time_unit", "ns")]
-        runs.setdefault(spec, {}).setdefault(backend, {}).setdefault(n, []).append(ns)
-    return {spec: {be: {n: statistics.median(v) for n, v in by_n.items()} for be, by_n in per.items()}
-            for spec, per in runs.items()}
+        ns = b["real_time"] * UNIT_NS[b.get("time_unit", "ns")] / n
+        entry = runs.setdefault((spec, n), {}).setdefault(backend, {"ns": [], "evals": 0.0, "nodes": 0.0})
+        entry["ns"].append(ns)
+        entry["evals"] = float(b.get("dist_evals", 0.0))
+        entry["nodes"] = float(b.get("nodes_visited", 0.0))
+    return {key: {be: (statistics.median(v["ns"]), v["evals"], v["nodes"]) for be, v in per.items()}
+            for key, per in runs.items()}
 
 
-def step_costs(times):
-    """[(n_mid, ns per step)] between consecutive sizes of one backend."""
-    sizes = sorted(times)
-    out = []
-    for a, b in zip(sizes, sizes[1:]):
-        out.append((math.sqrt(a * b), max(times[b] - times[a], 1e-9) / (b - a)))
-    return out
-
-
-def crossover(per_backend):
-    """(n_c, kind): kind "fit" inside the sizes, "below" / "above" when the
-    tree wins / loses at every size measured, None without both backends."""
-    if "linear" not in per_backend or "kd_tree" not in per_backend:
-        return None, None
-    common = sorted(set(per_backend["linear"]) & set(per_backend["kd_tree"]))
-    if len(common) < 2:
-        return None, None
-    lin = step_costs({n: per_backend["linear"][n] for n in common})
-    kd = step_costs({n: per_backend["kd_tree"][n] for n in common})
-    logs = [(math.log(n), math.log(k / s)) for (n, s), (_, k) in zip(lin, kd)]
-    if logs[0][1] <= 0:
-        return math.exp(logs[0][0]), "below"
-    for (x0, y0), (x1, y1) in zip(logs, logs[1:]):
-        if y0 > 0 >= y1:
-            return math.exp(x0 + (x1 - x0) * y0 / (y0 - y1)), "fit"
-    return math.exp(logs[-1][0]), "above"
-
-
-def dimension(nncd, spec):
-    res = subprocess.run([nncd, "radius", "--space", spec, "--n", "2"], capture_output=True, text=True)
-    if res.returncode != 0:
-        raise SystemExit(f"calibrate_auto: '{nncd} radius --space {spec}' failed: {res.stderr.strip()}")
-    return json.loads(res.stdout)["dimension"]
-
-
-def fit(points, default_exponent):
-    """log2 n_c = log2 scale + exponent d, least squares over the largest
-    crossover of each dimension (spaces of one d differ by their distance's
-    cost, SE3 against R6; the largest keeps auto from building a tree that
-    is slower than the scan anywhere); one dimension keeps the default
-    exponent."""
-    largest = {}
-    for d, n in points:
-        largest[d] = max(n, largest.get(d, 0.0))
-    ds = sorted(largest)
-    ys = [math.log2(largest[d]) for d in ds]
-    if len(ds) >= 2:
-        md, my = statistics.fmean(ds), statistics.fmean(ys)
-        exponent = sum((d - md) * (y - my) for d, y in zip(ds, ys)) / sum((d - md) ** 2 for d in ds)
-    else:
-        exponent = default_exponent
-    scale = 2 ** statistics.fmean(y - exponent * d for d, y in zip(ds, ys))
-    return scale, exponent
+def price(spec, per):
+    """(D ns, node cost, bound cost) of one (space, n); None where a row lacks
+    what it needs."""
+    if "linear" not in per or per["linear"][1] <= 0:
+        return None, None, None
+    lin_ns, lin_evals, _ = per["linear"]
+    dist_ns = lin_ns / lin_evals
+    node = bound = None
+    if "kd_tree" in per and per["kd_tree"][2] > 0:
+        kd_ns, kd_evals, kd_nodes = per["kd_tree"]
+        node = max(0.0, kd_ns / dist_ns - kd_evals) / kd_nodes * (state_size(spec) + DISTANCE_STEPS)
+    if "auto_scan" in per and bounds_first(spec):
+        scan_ns, scan_evals, _ = per["auto_scan"]
+        bound = max(0.0, scan_ns / dist_ns - scan_evals) / lin_evals
+    return dist_ns, node, bound
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("bench_json", help="Google Benchmark JSON with NN_Grow/linear and NN_Grow/kd_tree rows")
-    ap.add_argument("--nncd", default="build/bin/nncd", help="the nncd binary (for each space's dimension)")
-    ap.add_argument("--default-exponent", type=float, default=1.24,
-                    help="the exponent kept when the crossovers span one dimension only")
+    ap.add_argument("bench_json", help="Google Benchmark JSON with NN_Grow/linear, kd_tree and auto_scan rows")
+    ap.add_argument("--min-n", type=int, default=1000, help="the smallest growth priced (default 1000)")
     args = ap.parse_args(argv)
     try:
         with open(args.bench_json) as f:
             bench = json.load(f)
     except (OSError, ValueError) as e:
         raise SystemExit(f"calibrate_auto: {args.bench_json}: {e}")
-    per_space = growth_times(bench)
-    if not per_space:
-        raise SystemExit(f"calibrate_auto: {args.bench_json}: no NN_Grow/linear or NN_Grow/kd_tree rows")
-    points = []
-    print(f"{'space':12s} {'d':>3s} {'crossover n':>12s}  kind")
-    for spec in sorted(per_space):
-        n_c, kind = crossover(per_space[spec])
-        if kind is None:
-            print(f"{spec:12s} {'':>3s} {'':>12s}  skipped (needs linear and kd_tree at two sizes or more)")
+    rows = growth_rows(bench)
+    if not rows:
+        raise SystemExit(f"calibrate_auto: {args.bench_json}: no NN_Grow/linear, kd_tree or auto_scan rows")
+    plane, box, bound = [], [], []
+    print(f"{'space':10s} {'n':>6s} {'ns/dist':>8s} {'node cost':>10s} {'bound cost':>10s}")
+    for spec, n in sorted(rows, key=lambda k: (k[0], k[1])):
+        if n < args.min_n:
             continue
-        d = dimension(args.nncd, spec)
-        note = {"fit": "fitted", "below": "tree wins at every size (n_c below)",
-                "above": "scan wins at every size (n_c above)"}[kind]
-        print(f"{spec:12s} {d:3d} {n_c:12.0f}  {note}")
-        if kind == "fit":
-            points.append((d, n_c))
-    if not points:
-        print("calibrate_auto: no space has its crossover inside the sizes measured", file=sys.stderr)
+        dist_ns, node, bnd = price(spec, rows[(spec, n)])
+        if dist_ns is None:
+            print(f"{spec:10s} {n:6d}  skipped (needs the linear row and its dist_evals counter)")
+            continue
+        (box if has_so3(spec) else plane).extend([node] if node is not None else [])
+        bound.extend([bnd] if bnd is not None else [])
+        show = lambda v: f"{v:10.3g}" if v is not None else f"{'-':>10s}"
+        print(f"{spec:10s} {n:6d} {dist_ns:8.2f} {show(node)} {show(bnd)}")
+    fitted = {name: statistics.median(v) for name, v in
+              (("plane_node_cost", plane), ("box_node_cost", box), ("bound_cost", bound)) if v}
+    if not fitted:
+        print("calibrate_auto: no row could be priced", file=sys.stderr)
         return 1
-    scale, exponent = fit(points, args.default_exponent)
-    print(f"\nn*(d) = {scale:.4g} * 2^({exponent:.4g} d) over {len(points)} spaces")
-    print(f"--nn-option crossover_scale={scale:.4g} --nn-option crossover_exponent={exponent:.4g}")
+    print()
+    for name in ("plane_node_cost", "box_node_cost", "bound_cost"):
+        if name not in fitted:
+            print(f"{name}: no rows of its kind; keep the default")
+    print(" ".join(f"--nn-option {k}={v:.3g}" for k, v in fitted.items()))
     return 0
 
 

@@ -1,24 +1,45 @@
 #pragma once
-// The `auto` backend: the structure that answers fastest at the index's
-// size, from a cost model of where a kd-tree starts to pay (docs/DESIGN.md,
-// "Choosing the structure").
+// The `auto` backend: the linear scan while a kd-tree would not pay, the
+// kd-tree once it does, decided on the index's own states and queries
+// (docs/DESIGN.md, "Choosing the structure").
 //
-// A kd-tree prunes only once it has split on most coordinates: with n
-// states and leaves of a dozen, it has log2(n / 12) levels, so in d
-// dimensions a query visits about every leaf until n is far above 2^d, and
-// then the tree's bookkeeping costs more than the distances it saves. The
-// linear scan has no bookkeeping. So `auto` scans while the index holds
-// fewer than
+// Whether a kd-tree beats a scan depends on the data, not on d alone: the
+// tree prunes only once it has split on every coordinate the queries'
+// distances depend on, and a planner's states fill far fewer dimensions
+// than the space has (two rigid bodies on a floor tens of units wide are
+// twelve-dimensional, but their rotations weigh little against their
+// translations and the tree prunes as in six). So `auto` tries a tree:
 //
-//   n*(d) = max(min_tree_size, crossover_scale * 2^(crossover_exponent d))
+//  * It scans until the index holds min_tree_size states. Then it builds a
+//    trial kd-tree from every state and lets it answer the next
+//    probe_queries queries (its answers are exact, so they are auto's),
+//    while inserts and removals go to the scan and the tree alike.
+//  * It prices each trial query twice, in distance evaluations, from work
+//    that is counted, not timed (so the same run makes the same choice on
+//    any machine and load): the tree's as it did it, dist_evals + node_cost
+//    nodes_visited; the scan's as it would have done it, n states (bound_cost
+//    n + the answers where the scan bounds states first, see below).
+//  * If the tree's total is lower it stays, for good (a tree shrunk by
+//    removals is still a tree). Otherwise auto drops it, scans on, and tries
+//    again at twice the size: the trial builds then cost O(log n) per state.
 //
-// states (d the space's dimension) and moves to a kd-tree, built once from
-// every indexed state, when it grows past n*. It never moves back (a tree
-// shrunk by removals is still a tree). The parameters are options of
-// the registry entry; their defaults are fitted by
-// tools/calibrate_auto.py from bench's NN_Grow family (the RRT* pattern:
-// insert, nearest, R-NN, from an empty index) on the development machine,
-// and the same tool fits them on any other.
+// node_cost and bound_cost are options of the registry entry; their
+// defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
+// family on the development machine, and the same tool fits them on any
+// other. A node visit (with the tree's upkeep on inserts, which the fit
+// takes in) costs about the same time whatever the state size, while a
+// distance costs about state size + 6 steps: so a node is priced at
+// node_cost / (state size + 6) distance evaluations. Its cost depends on how
+// the tree bounds a cell, from the split planes crossed (Euclidean and SO(2)
+// spaces) or from each child's tight box (spaces with an SO(3) atom), hence
+// one node_cost per kind. Fitted on RRT* trees and uniform growths, this
+// prices the tree and the scan within 10-25% of their measured times from
+// R^4 to SE(3)^6 (docs/PERFORMANCE.md).
+//
+// An all-pairs self-join on a trial index is decided before it starts: the
+// trial tree answers probe_queries radius queries at indexed states spread
+// over the scan's order (discarded), priced as above, and the join then runs
+// on the winner.
 //
 // While it scans, a space with an SO(3) atom scans with bounded distances
 // (distance_within against the best distance so far, for nearest and k-NN,
@@ -56,18 +77,16 @@
 namespace nncd {
 
 struct AutoOptions {
-  // n* = max(min_tree_size, crossover_scale * 2^(crossover_exponent d)).
-  double crossover_scale = 4.9;
-  double crossover_exponent = 1.24;
-  int min_tree_size = 150;
-  KdTreeOptions tree;  // the kd-tree's own options, once it answers
+  int min_tree_size = 150;  // the size of the first trial tree
+  int probe_queries = 32;   // the queries a trial tree answers before auto decides
+  // A kd-tree node visit costs node_cost / (state size + kDistanceSteps)
+  // distance evaluations (the header): bounded by split planes, or by
+  // tight boxes (spaces with an SO(3) atom).
+  double plane_node_cost = 133.0;
+  double box_node_cost = 40.0;
+  double bound_cost = 0.26;  // a state of the scan's bounding pass, in distance evaluations
+  KdTreeOptions tree;        // the kd-tree's own options
 };
-
-/// n* of AutoOptions for a space of dimension d.
-inline std::size_t auto_crossover(const AutoOptions& o, int dimension) {
-  const double n = std::max(double(o.min_tree_size), o.crossover_scale * std::exp2(o.crossover_exponent * dimension));
-  return n >= 1e15 ? std::size_t(1e15) : static_cast<std::size_t>(std::ceil(n));
-}
 
 template <BoxBoundedSpace S>
 class AutoIndex final : public NearestNeighbors {
@@ -76,82 +95,165 @@ class AutoIndex final : public NearestNeighbors {
       : NearestNeighbors(store),
         space_(std::move(space)),
         options_(options),
-        crossover_(auto_crossover(options, space_.dimension())),
         bounded_scan_(has_rotation3(space_)),
         prefilters_(bounded_scan_ && space_.atoms().size() >= 2),
+        node_cost_((tight_boxes(options.tree, bounded_scan_) ? options.box_node_cost : options.plane_node_cost) /
+                   (space_.state_size() + kDistanceSteps)),
+        next_trial_(first_trial()),
         linear_(space_, store),
-        bounds_(space_.atoms()) {}
+        bounds_(space_.atoms()) {
+    if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
+  }
 
   std::string name() const override { return "auto"; }
-  std::string structure() const override { return tree_ ? tree_->name() : linear_.name(); }
-  /// The size at which the kd-tree takes over.
-  std::size_t crossover() const { return crossover_; }
+  /// The structure auto has settled on: the scan until a trial tree wins
+  /// (while on trial the tree answers, but the scan is still what auto is).
+  std::string structure() const override { return settled() ? tree_->name() : linear_.name(); }
+  /// The size at which the next trial tree is built (0 once on the tree).
+  std::size_t next_trial() const { return settled() ? 0 : next_trial_; }
+  /// Whether a trial tree is answering.
+  bool on_trial() const { return trial_left_ > 0; }
 
   void build(std::span<const Id> ids) override {
     clear();
-    if (ids.size() >= crossover_) return build_tree(ids);
     linear_.build(ids);
     if (prefilters_)
       for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
+    if (linear_.size() >= next_trial_) start_trial();
   }
   void insert(Id id) override {
-    if (tree_) return tree_->insert(id);
+    if (settled()) return tree_->insert(id);
     const std::size_t before = linear_.size();
     linear_.insert(id);
     if (linear_.size() == before) return;  // already indexed
     if (prefilters_) bounds_.push_back(store()[id]);
-    if (linear_.size() >= crossover_) grow_tree();
+    if (tree_) return tree_->insert(id);
+    if (linear_.size() >= next_trial_) start_trial();
   }
   bool remove(Id id) override {
-    if (tree_) return tree_->remove(id);
+    if (settled()) return tree_->remove(id);
     const std::size_t slot = linear_.slot_of(id);
     if (!linear_.remove(id)) return false;
     if (prefilters_) bounds_.swap_remove(slot);  // the same move as the scan's
+    if (tree_) tree_->remove(id);
     return true;
   }
   void clear() override {
     tree_.reset();
+    settled_on_tree_ = false;
+    trial_left_ = 0;
+    next_trial_ = first_trial();
     linear_.clear();
     bounds_.clear();
   }
-  std::size_t size() const override { return active().size(); }
-  void list(std::vector<Id>& out) const override { active().list(out); }
+  std::size_t size() const override { return linear_or_tree().size(); }
+  void list(std::vector<Id>& out) const override { linear_or_tree().list(out); }
+
+  /// A distance costs about state size + this many steps of a node visit's
+  /// (AutoOptions' node costs).
+  static constexpr double kDistanceSteps = 6.0;
 
   /// Below this many states the scan goes without the lower bounds: their
   /// pass costs more than it saves (NN_Grow at n = 100).
   static constexpr std::size_t kPrefilterSize = 48;
 
   std::optional<Neighbor> nearest(const double* q) const override {
-    if (scans_bounded()) return scan_nearest(q);
-    return answer([&](const auto& index) { return index.nearest(q); });
+    if (tree_) return on_tree([&](const auto& tree) { return tree.nearest(q); });
+    if (bounded_scan_) return scan_nearest(q);
+    return counted(linear_, [&](const auto& scan) { return scan.nearest(q); });
   }
   void nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const override {
-    if (scans_bounded()) return scan_nearest_k(q, k, out);
-    answer([&](const auto& index) { index.nearest_k(q, k, out); });
+    if (tree_) return on_tree([&](const auto& tree) { tree.nearest_k(q, k, out); });
+    if (bounded_scan_) return scan_nearest_k(q, k, out);
+    counted(linear_, [&](const auto& scan) { scan.nearest_k(q, k, out); });
   }
   void within(const double* q, double r, std::vector<Neighbor>& out) const override {
-    if (scans_bounded()) return scan_within(q, r, out);
-    answer([&](const auto& index) { index.within(q, r, out); });
+    if (tree_) return on_tree([&](const auto& tree) { tree.within(q, r, out); });
+    if (bounded_scan_) return scan_within(q, r, out);
+    counted(linear_, [&](const auto& scan) { scan.within(q, r, out); });
   }
   void all_pairs_within(double r, std::vector<NeighborPair>& out) const override {
-    if (prefilters_ && !tree_) return scan_all_pairs(r, out);
-    answer([&](const auto& index) { index.all_pairs_within(r, out); });
+    if (on_trial()) decide_join(r);
+    if (tree_) return counted(*tree_, [&](const auto& tree) { tree.all_pairs_within(r, out); });
+    if (prefilters_) return scan_all_pairs(r, out);
+    counted(linear_, [&](const auto& scan) { scan.all_pairs_within(r, out); });
   }
 
  private:
-  NearestNeighbors& active() { return tree_ ? static_cast<NearestNeighbors&>(*tree_) : linear_; }
-  const NearestNeighbors& active() const { return tree_ ? static_cast<const NearestNeighbors&>(*tree_) : linear_; }
-
-  // `query` on the structure that answers, called through its final type (no
-  // second virtual call), its work then counted as this index's. The inner
-  // index is this object's own member, never a const object.
-  template <class Query>
-  decltype(auto) answer(Query&& query) const {
-    if (tree_) return counted(*tree_, query);
-    return counted(const_cast<LinearIndex<S>&>(linear_), query);
+  bool settled() const { return settled_on_tree_; }
+  const NearestNeighbors& linear_or_tree() const {
+    return settled() ? static_cast<const NearestNeighbors&>(*tree_) : linear_;
   }
+  std::size_t first_trial() const { return std::size_t(std::max(1, options_.min_tree_size)); }
+  static bool tight_boxes(const KdTreeOptions& tree, bool has_so3) {
+    return tree.bounds == KdBounds::kTightBoxes || (tree.bounds == KdBounds::kAuto && has_so3);
+  }
+
+  // The trial (the header). The tree is built from every scanned state.
+  void start_trial() {
+    std::vector<Id> ids;
+    linear_.list(ids);
+    tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
+    tree_->build(ids);
+    trial_left_ = options_.probe_queries;
+    tree_work_ = scan_work_ = 0.0;
+  }
+  // What the scan would have paid for a query that reported `reported`
+  // states: every state's distance, or where it bounds first, every state's
+  // bound and the distances of (at least) the states it reports.
+  double scan_price(std::size_t reported) const {
+    const double n = double(linear_.size());
+    return prefilters_ && linear_.size() >= kPrefilterSize ? options_.bound_cost * n + double(reported) : n;
+  }
+  double tree_price(const NnStats& work) const {
+    return double(work.dist_evals) + node_cost_ * double(work.nodes_visited);
+  }
+  void end_trial() const {
+    trial_left_ = 0;
+    if (tree_work_ < scan_work_) {
+      settled_on_tree_ = true;
+      linear_.clear();
+      bounds_.clear();
+      return;
+    }
+    tree_.reset();
+    next_trial_ = 2 * linear_.size();
+  }
+  // A query on the tree, priced while on trial.
+  template <class Query>
+  decltype(auto) on_tree(Query&& query) const {
+    if (!on_trial()) return counted(*tree_, query);
+    struct Price {
+      const AutoIndex& self;
+      NnStats before;
+      ~Price() {
+        const NnStats& after = self.stats_;
+        const NnStats work{after.dist_evals - before.dist_evals, after.nodes_visited - before.nodes_visited,
+                           after.reported - before.reported};
+        self.tree_work_ += self.tree_price(work);
+        self.scan_work_ += self.scan_price(work.reported);
+        if (--self.trial_left_ == 0) self.end_trial();
+      }
+    } price{*this, stats_};
+    return counted(*tree_, query);
+  }
+  // Prices the trial tree on radius queries at indexed states, spread over
+  // the scan's order, and ends the trial: the self-join's own decision.
+  void decide_join(double r) const {
+    const std::span<const Id> ids = linear_.ids();
+    std::vector<Neighbor> probe;
+    const std::size_t probes = std::min<std::size_t>(options_.probe_queries, ids.size());
+    trial_left_ = std::max<int>(int(probes), 1);
+    for (std::size_t j = 0; j < probes && on_trial(); ++j)
+      on_tree([&](const auto& tree) { tree.within(store()[ids[j * ids.size() / probes]], r, probe); });
+    if (on_trial()) end_trial();
+  }
+
+  // `query` on the inner index, called through its final type (no second
+  // virtual call), its work then counted as this index's. The inner index
+  // is this object's own member, never a const object.
   template <class Index, class Query>
-  decltype(auto) counted(Index& index, Query& query) const {
+  decltype(auto) counted(Index& index, Query&& query) const {
     struct Absorb {
       NnStats& into;
       Index& from;
@@ -170,7 +272,6 @@ class AutoIndex final : public NearestNeighbors {
       if (atom.kind == AtomKind::kSO3) return true;
     return false;
   }
-  bool scans_bounded() const { return bounded_scan_ && !tree_; }  // prefilters_ implies bounded_scan_
 
   // The linear scan, skipping states surely beyond bound() (the header):
   // visit(id, d, b) for each state whose bounded distance d against the
@@ -255,26 +356,20 @@ class AutoIndex final : public NearestNeighbors {
     stats_.reported += out.size();
   }
 
-  void build_tree(std::span<const Id> ids) {
-    tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
-    tree_->build(ids);
-  }
-  void grow_tree() {
-    std::vector<Id> ids;
-    linear_.list(ids);
-    build_tree(ids);
-    linear_.clear();
-    bounds_.clear();
-  }
-
   S space_;
   AutoOptions options_;
-  std::size_t crossover_;
   bool bounded_scan_;  // the space has an SO(3) atom
   bool prefilters_;    // ... and another atom
-  LinearIndex<S> linear_;
-  ScanBounds bounds_;  // the scanned states by coordinate, in linear_'s order
-  std::unique_ptr<KdTree<S>> tree_;
+  double node_cost_;   // the trial tree's node visit, in distance evaluations
+  // The trial's state changes as queries are answered, and queries are
+  // const (one thread per index, as for every index's stats).
+  mutable std::size_t next_trial_;
+  mutable int trial_left_ = 0;
+  mutable double tree_work_ = 0.0, scan_work_ = 0.0;
+  mutable bool settled_on_tree_ = false;
+  mutable LinearIndex<S> linear_;
+  mutable ScanBounds bounds_;                // the scanned states by coordinate, in linear_'s order
+  mutable std::unique_ptr<KdTree<S>> tree_;  // on trial, or settled on
 };
 
 }  // namespace nncd

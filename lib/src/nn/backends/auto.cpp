@@ -10,54 +10,47 @@ namespace {
 template <class S>
 std::unique_ptr<NearestNeighbors> make(const S& space, const StateStore& store, const ResolvedOptions& o) {
   AutoOptions options;
-  options.crossover_scale = o.real("crossover_scale");
-  options.crossover_exponent = o.real("crossover_exponent");
   options.min_tree_size = static_cast<int>(o.integer("min_tree_size"));
+  options.probe_queries = static_cast<int>(o.integer("probe_queries"));
+  options.plane_node_cost = o.real("plane_node_cost");
+  options.box_node_cost = o.real("box_node_cost");
+  options.bound_cost = o.real("bound_cost");
   options.tree.leaf_size = static_cast<int>(o.integer("leaf_size"));
   return std::make_unique<AutoIndex<S>>(space, store, options);
+}
+
+OptionSpec real_option(const char* name, const char* doc, double value) {
+  return {name, OptionSpec::Type::kReal, doc, 0, 1e6, false, {}, format_number(value)};
+}
+OptionSpec int_option(const char* name, const char* doc, int lo, int hi, int value) {
+  return {name, OptionSpec::Type::kInt, doc, double(lo), double(hi), false, {}, std::to_string(value)};
 }
 
 }  // namespace
 
 NnBackendEntry auto_backend() {
   const AutoOptions defaults;
-  return {{"auto",
-           "the linear scan below n* = max(min_tree_size, crossover_scale 2^(crossover_exponent d)) states, a kd-tree "
-           "above",
-           {"exact", "nearest", "knn", "within", "all_pairs", "self_join", "insert", "remove", "default"},
-           {{"crossover_scale",
-             OptionSpec::Type::kReal,
-             "n* / 2^(crossover_exponent d) (tools/calibrate_auto.py)",
-             0,
-             1e12,
-             true,
-             {},
-             format_number(defaults.crossover_scale)},
-            {"crossover_exponent",
-             OptionSpec::Type::kReal,
-             "log2 n* per dimension (tools/calibrate_auto.py)",
-             0,
-             4,
-             false,
-             {},
-             format_number(defaults.crossover_exponent)},
-            {"min_tree_size",
-             OptionSpec::Type::kInt,
-             "the smallest n* in any dimension",
-             1,
-             1 << 30,
-             false,
-             {},
-             std::to_string(defaults.min_tree_size)},
-            {"leaf_size",
-             OptionSpec::Type::kInt,
-             "most states in a kd-tree leaf",
-             1,
-             1 << 20,
-             false,
-             {},
-             std::to_string(defaults.tree.leaf_size)}}},
-          NNCD_INDEX_MAKERS(make)};
+  return {
+      {"auto",
+       "the linear scan, and from min_tree_size states a trial kd-tree that stays if its counted work on the next "
+       "probe_queries queries is below the scan's (else tried again at twice the size)",
+       {"exact", "nearest", "knn", "within", "all_pairs", "self_join", "insert", "remove", "default"},
+       {int_option("min_tree_size", "the size of the first trial tree", 1, 1 << 30, defaults.min_tree_size),
+        int_option("probe_queries", "the queries a trial tree answers before auto decides", 1, 1 << 20,
+                   defaults.probe_queries),
+        real_option("plane_node_cost",
+                    "a kd-tree node visit bounded by split planes costs this / (state size + 6) distance evaluations "
+                    "(tools/calibrate_auto.py)",
+                    defaults.plane_node_cost),
+        real_option("box_node_cost",
+                    "the same for a node bounded by tight boxes (spaces with SO(3)) (tools/calibrate_auto.py)",
+                    defaults.box_node_cost),
+        real_option("bound_cost",
+                    "a state of the scan's bounding pass (products with SO(3)), in distance evaluations "
+                    "(tools/calibrate_auto.py)",
+                    defaults.bound_cost),
+        int_option("leaf_size", "most states in a kd-tree leaf", 1, 1 << 20, defaults.tree.leaf_size)}},
+      NNCD_INDEX_MAKERS(make)};
 }
 
 }  // namespace nncd
