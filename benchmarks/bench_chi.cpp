@@ -20,8 +20,9 @@
 // n is the number of samples (batch planners) or iterations
 // (RRT*, LBT-RRT); sizes 1000 (in ci/test's bench-smoke) and 10000 (the
 // measured size, left out of the smoke by its /n:<d>0000 rule). Scenarios:
-// the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2) and grid3d
-// (MPLB's, nncd only). Every nncd planner: R-NN (Eq. 1, eta = 1), the
+// the paper's hypercube (d = 4, 8), cubicles (SE(3), SE(3)^2), grid3d
+// (MPLB's, nncd only) and, for RRT*, the open rooms at OMPL.app's scale with
+// two and three robots, where NN is most of the run. Every nncd planner: R-NN (Eq. 1, eta = 1), the
 // default index (auto), the problem's default checker, seed 1.
 //
 // One iteration is one whole planner run on a fresh store, index, profiler
@@ -124,6 +125,12 @@ const std::vector<std::string> kPeerScenarios = {"hypercube:d=4,mu=0.25", "hyper
 // nncd's against OMPL's, each on its own CD (nncd's FCL checker; FCL as
 // OMPL.app calls it), and OMPL's on nncd's checker (ompl_RRTstar_nncd_cd).
 const std::vector<std::string> kMeshScenarios = {"cfg:puzzle", "cfg:apartment", "cfg:spiral", "cfg:bug_trap"};
+// Where NN is most of RRT*'s run: the open rooms of Figs. 4-5 at OMPL.app's
+// scale, each robot in its own section (trees that keep growing), two and
+// three rigid bodies (SE(3)^2, SE(3)^3). RRT* only: nncd's, OMPL's on its
+// GNAT and OMPL's on nncd's default backend (ompl_RRTstar_nncd).
+const std::vector<std::string> kOpenRoomScenarios = {"cubicles:scale=25,sections=1,furniture=0,robots=2",
+                                                     "cubicles:scale=25,sections=1,furniture=0,robots=3"};
 // Problems every nncd planner must solve at every size (the guard).
 const std::vector<std::string> kMustSolve = {"hypercube:d=4,mu=0.25", "hypercube:d=8,mu=0.25"};
 
@@ -297,6 +304,14 @@ const bool registered = [] {
       for (const peers::OmplPeer& peer : peers::ompl_peers())
         add_chi(std::string("ompl_").append(peer.name), spec, n,
                 [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
+    for (const std::string& spec : kOpenRoomScenarios) {
+      const RrtStarPlanner rrt;
+      add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });
+      for (const peers::OmplPeer& peer : peers::ompl_peers())
+        if (std::string_view(peer.name).starts_with("RRTstar"))
+          add_chi(std::string("ompl_").append(peer.name), spec, n,
+                  [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
+    }
     for (const std::string& spec : kMeshScenarios) {
       const RrtStarPlanner rrt;
       add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });

@@ -48,8 +48,8 @@ TEST_P(AutoOracle, TreeWinsItsTrial) {
   test::expect_matches_oracle(GetParam(), auto_maker(0.0, 100), {.n = 300, .seed = 3});
   test::expect_matches_oracle(GetParam(), auto_maker(0.0, 100), {.n = 300, .seed = 4, .incremental = true});
 }
-// The tree loses every trial (at 20, 40, 80, 160 states): the scan answers
-// between them, each trial tree while it lasts.
+// The tree loses every trial, far behind (at 20, 80 and 320 states): the
+// scan answers between them, each trial tree while it lasts.
 TEST_P(AutoOracle, TreeLosesEveryTrial) {
   test::expect_matches_oracle(GetParam(), auto_maker(1e6, 20), {.n = 300, .seed = 5, .incremental = true});
   test::expect_matches_oracle(GetParam(), auto_maker(1e6, 20), {.n = 300, .seed = 6});
@@ -158,7 +158,7 @@ TEST(AutoIndex, DecidesOnTheData) {
   EXPECT_EQ(flat.structure, "kd_tree");
   EXPECT_EQ(flat.next_trial, 0u);
   EXPECT_EQ(full.structure, "linear");
-  EXPECT_GT(full.next_trial, 3000u);  // tried at 150, 300, ..., 2400; next at 4800
+  EXPECT_GT(full.next_trial, 3000u);  // every trial lost
   EXPECT_LT(flat.stats.dist_evals * 5, full.stats.dist_evals);
   // The same run, the same choice and the same work (counted, not timed).
   const Grown again = grow(space, uniform_states(space, 3000, 1, 16), defaults, 0.3);
@@ -206,20 +206,41 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   EXPECT_EQ(wins.structure(), "linear");
   EXPECT_EQ(wins.next_trial(), 20u);
 
-  // The tree loses: dropped after its 3 queries, tried again at 40.
-  AutoIndex<RealVector> loses(space, store, options_of(1e6, 20, 3));
+  // The tree loses, far behind: dropped after kFewestProbes of its 32
+  // queries, tried again at four times the size.
+  AutoIndex<RealVector> loses(space, store, options_of(1e6, 20, 32));
   for (Id id = 0; id < 20; ++id) loses.insert(id);
   EXPECT_TRUE(loses.on_trial());
-  for (int q = 0; q < 3; ++q) loses.nearest(store[q]);
+  for (int q = 0; q < AutoIndex<RealVector>::kFewestProbes; ++q) loses.nearest(store[q]);
   EXPECT_FALSE(loses.on_trial());
   EXPECT_EQ(loses.structure(), "linear");
-  EXPECT_EQ(loses.next_trial(), 40u);
+  EXPECT_EQ(loses.next_trial(), 80u);
   loses.reset_stats();
   loses.nearest(store[0]);
   EXPECT_EQ(loses.stats().dist_evals, 20u);
   EXPECT_EQ(loses.stats().nodes_visited, 0u);  // the scan again
-  for (Id id = 20; id < 40; ++id) loses.insert(id);
+  for (Id id = 20; id < 79; ++id) loses.insert(id);
+  EXPECT_FALSE(loses.on_trial());
+  loses.insert(79);
   EXPECT_TRUE(loses.on_trial());
+  // Not far behind (a tree priced at 1.5 times the scan, on 32 queries alike,
+  // from the work a free-node trial counts on them): the trial runs its whole
+  // course, and the next is at twice the size.
+  AutoIndex<RealVector> measured(space, store, options_of(0.0, 20, 32));
+  for (Id id = 0; id < 20; ++id) measured.insert(id);
+  measured.reset_stats();
+  for (int q = 0; q < 32; ++q) measured.nearest(store[0]);
+  ASSERT_EQ(measured.structure(), "kd_tree");
+  const double evals = double(measured.stats().dist_evals), nodes = double(measured.stats().nodes_visited);
+  const double per_node = (1.5 * 32 * 20 - evals) / nodes;  // distances per node visit
+  ASSERT_GT(per_node, 0.0);
+  AutoIndex<RealVector> close(space, store, options_of(per_node * (3 + AutoIndex<RealVector>::kDistanceSteps), 20, 32));
+  for (Id id = 0; id < 20; ++id) close.insert(id);
+  int answered = 0;
+  for (; close.on_trial() && answered < 40; ++answered) close.nearest(store[0]);
+  EXPECT_EQ(answered, 32);
+  EXPECT_EQ(close.structure(), "linear");
+  EXPECT_EQ(close.next_trial(), 40u);
 
   // Batch-built: the trial starts with the build.
   std::vector<Id> all(100);

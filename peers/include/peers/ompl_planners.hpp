@@ -119,7 +119,7 @@ inline const std::vector<OmplPeer>& ompl_peers() {
            return std::function<bool()>([] { return false; });
          }},
     };
-    for (OmplPeer nncd : {prm, rrt}) {  // the backend: NNCD_BACKEND, else kd_tree (as for a user)
+    for (OmplPeer nncd : {prm, rrt}) {  // the backend: NNCD_BACKEND, else the default, auto (as for a user)
       nncd.name += "_nncd";
       nncd.on_nncd = true;
       out.push_back(std::move(nncd));

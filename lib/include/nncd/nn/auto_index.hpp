@@ -22,6 +22,11 @@
 //  * If the tree's total is lower it stays, for good (a tree shrunk by
 //    removals is still a tree). Otherwise auto drops it, scans on, and tries
 //    again at twice the size: the trial builds then cost O(log n) per state.
+//    A tree priced at over twice the scan after 4 queries ends its trial
+//    there, and the next is at four times the size: a losing trial's
+//    queries and builds are what auto pays over the scan where the scan
+//    wins (NN_Grow R9-R16 at n = 1000 lost 11-13% with full trials at every
+//    doubling).
 //
 // node_cost and bound_cost are options of the registry entry; their
 // defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
@@ -149,6 +154,13 @@ class AutoIndex final : public NearestNeighbors {
   std::size_t size() const override { return linear_or_tree().size(); }
   void list(std::vector<Id>& out) const override { linear_or_tree().list(out); }
 
+  /// A trial ends early, lost, once the tree has answered this many queries
+  /// at over kFarBehind times the scan's price; the next is then at four
+  /// times the size, not two (a tree's price falls slowly with n, and a
+  /// losing trial's queries cost more than the scan's).
+  static constexpr int kFewestProbes = 4;
+  static constexpr double kFarBehind = 2.0;
+
   /// A distance costs about state size + this many steps of a node visit's
   /// (AutoOptions' node costs).
   static constexpr double kDistanceSteps = 6.0;
@@ -216,9 +228,12 @@ class AutoIndex final : public NearestNeighbors {
       bounds_.clear();
       return;
     }
+    next_trial_ = (far_behind() ? 4 : 2) * linear_.size();
     tree_.reset();
-    next_trial_ = 2 * linear_.size();
   }
+  // A trial tree this far behind the scan is not worth more queries, and
+  // not worth another trial before four times the size.
+  bool far_behind() const { return tree_work_ > kFarBehind * scan_work_; }
   // A query on the tree, priced while on trial.
   template <class Query>
   decltype(auto) on_tree(Query&& query) const {
@@ -232,7 +247,8 @@ class AutoIndex final : public NearestNeighbors {
                            after.reported - before.reported};
         self.tree_work_ += self.tree_price(work);
         self.scan_work_ += self.scan_price(work.reported);
-        if (--self.trial_left_ == 0) self.end_trial();
+        const int answered = self.options_.probe_queries - --self.trial_left_;
+        if (self.trial_left_ == 0 || (answered >= kFewestProbes && self.far_behind())) self.end_trial();
       }
     } price{*this, stats_};
     return counted(*tree_, query);
