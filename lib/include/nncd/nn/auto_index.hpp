@@ -37,9 +37,9 @@
 // node_cost / (state size + 6) distance evaluations. Its cost depends on how
 // the tree bounds a cell, from the split planes crossed (Euclidean and SO(2)
 // spaces) or from each child's tight box (spaces with an SO(3) atom), hence
-// one node_cost per kind. Fitted on RRT* trees and uniform growths, this
-// prices the tree and the scan within 10-25% of their measured times from
-// R^4 to SE(3)^6 (docs/PERFORMANCE.md).
+// one node_cost per kind. Fitted on uniform growths, these prices pick the
+// faster structure on RRT*'s own trees from R^4 to SE(3)^6, or one level
+// with it (docs/PERFORMANCE.md).
 //
 // An all-pairs self-join on a trial index is decided before it starts: the
 // trial tree answers probe_queries radius queries at indexed states spread
@@ -208,6 +208,7 @@ class AutoIndex final : public NearestNeighbors {
     tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
     tree_->build(ids);
     trial_left_ = options_.probe_queries;
+    trial_answered_ = 0;
     tree_work_ = scan_work_ = 0.0;
   }
   // What the scan would have paid for a query that reported `reported`
@@ -247,8 +248,9 @@ class AutoIndex final : public NearestNeighbors {
                            after.reported - before.reported};
         self.tree_work_ += self.tree_price(work);
         self.scan_work_ += self.scan_price(work.reported);
-        const int answered = self.options_.probe_queries - --self.trial_left_;
-        if (self.trial_left_ == 0 || (answered >= kFewestProbes && self.far_behind())) self.end_trial();
+        --self.trial_left_;
+        ++self.trial_answered_;
+        if (self.trial_left_ == 0 || (self.trial_answered_ >= kFewestProbes && self.far_behind())) self.end_trial();
       }
     } price{*this, stats_};
     return counted(*tree_, query);
@@ -380,7 +382,7 @@ class AutoIndex final : public NearestNeighbors {
   // The trial's state changes as queries are answered, and queries are
   // const (one thread per index, as for every index's stats).
   mutable std::size_t next_trial_;
-  mutable int trial_left_ = 0;
+  mutable int trial_left_ = 0, trial_answered_ = 0;
   mutable double tree_work_ = 0.0, scan_work_ = 0.0;
   mutable bool settled_on_tree_ = false;
   mutable LinearIndex<S> linear_;
