@@ -91,7 +91,10 @@ void run_grow(benchmark::State& state, const std::string& backend, const std::st
 // dynamic index, all do), not the all-pairs baselines.
 bool grows(const std::string& backend, const std::string& spec) {
   // auto's scan bounds states first only where a space has an SO(3) atom.
-  if (backend == kAutoScan) return spec.find("SO3") != std::string::npos || spec.find("SE3") != std::string::npos;
+  if (backend == kAutoScan) {
+    const std::vector<Atom> atoms = parse_space_spec(spec).atoms();
+    return std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
+  }
   if (!rnn_baseline_of(backend).empty()) return false;
   if (const NnBackendEntry* entry = nn_backends().find(backend))
     if (!(entry->info.has("insert") && entry->info.has("nearest") && entry->info.has("within"))) return false;

@@ -112,6 +112,19 @@ INSTANTIATE_TEST_SUITE_P(AllSpaces, AutoOracle, ::testing::ValuesIn(test::oracle
   return name;
 });
 
+// n states sampled from `space` with Rng(seed), in a new store.
+template <class S>
+StateStore sampled_store(const S& space, std::size_t n, std::uint64_t seed) {
+  StateStore store(space.state_size());
+  Rng rng(seed);
+  std::vector<double> x(space.state_size());
+  for (std::size_t i = 0; i < n; ++i) {
+    space.sample(rng, x.data());
+    store.add(x.data());
+  }
+  return store;
+}
+
 std::vector<double> uniform_states(const RealVector& space, int n, std::uint64_t seed, int free_coordinates) {
   Rng rng(seed);
   std::vector<double> x(space.state_size()), out;
@@ -169,13 +182,7 @@ TEST(AutoIndex, DecidesOnTheData) {
 
 TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   const RealVector space(3);
-  StateStore store(space.state_size());
-  Rng rng(7);
-  std::vector<double> x(3);
-  for (int i = 0; i < 100; ++i) {
-    space.sample(rng, x.data());
-    store.add(x.data());
-  }
+  const StateStore store = sampled_store(space, 100, 7);
   // The tree wins: a trial at 20 states, decided after 3 queries.
   AutoIndex<RealVector> wins(space, store, options_of(0.0, 20, 3));
   for (Id id = 0; id < 19; ++id) wins.insert(id);
@@ -258,13 +265,7 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
 // indexed states; on either structure its pairs are the scan's.
 TEST(AutoIndex, SelfJoinOnTrialDecidesFirst) {
   const RealVector space(3);
-  StateStore store(space.state_size());
-  Rng rng(8);
-  std::vector<double> x(3);
-  for (int i = 0; i < 400; ++i) {
-    space.sample(rng, x.data());
-    store.add(x.data());
-  }
+  const StateStore store = sampled_store(space, 400, 8);
   std::vector<Id> all(400);
   for (Id id = 0; id < 400; ++id) all[id] = id;
   LinearIndex<RealVector> linear(space, store);
@@ -293,14 +294,8 @@ TEST(AutoIndex, SelfJoinOnTrialDecidesFirst) {
 // only the distances it computes are counted.
 TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
   const SE3 space = make_se3();
-  StateStore store(space.state_size());
-  Rng rng(9);
-  std::vector<double> x(space.state_size());
   const std::size_t n = AutoIndex<SE3>::kPrefilterSize + 10;
-  for (std::size_t i = 0; i < n; ++i) {
-    space.sample(rng, x.data());
-    store.add(x.data());
-  }
+  const StateStore store = sampled_store(space, n, 9);
   AutoIndex<SE3> index(space, store, options_of(0.0, 1 << 30, 1));
   for (Id id = 0; id < n; ++id) index.insert(id);
   std::vector<Neighbor> all;

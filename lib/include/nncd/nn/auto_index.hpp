@@ -102,7 +102,8 @@ class AutoIndex final : public NearestNeighbors {
         options_(options),
         bounded_scan_(has_rotation3(space_)),
         prefilters_(bounded_scan_ && space_.atoms().size() >= 2),
-        node_cost_((tight_boxes(options.tree, bounded_scan_) ? options.box_node_cost : options.plane_node_cost) /
+        node_cost_((KdTree<S>::uses_tight_boxes(options.tree, space_.atoms()) ? options.box_node_cost
+                                                                              : options.plane_node_cost) /
                    (space_.state_size() + kDistanceSteps)),
         next_trial_(first_trial()),
         linear_(space_, store),
@@ -193,13 +194,12 @@ class AutoIndex final : public NearestNeighbors {
 
  private:
   bool settled() const { return settled_on_tree_; }
+  // Whether the scan bounds states first at its present size.
+  bool prefilters_now() const { return prefilters_ && linear_.size() >= kPrefilterSize; }
   const NearestNeighbors& linear_or_tree() const {
     return settled() ? static_cast<const NearestNeighbors&>(*tree_) : linear_;
   }
   std::size_t first_trial() const { return std::size_t(std::max(1, options_.min_tree_size)); }
-  static bool tight_boxes(const KdTreeOptions& tree, bool has_so3) {
-    return tree.bounds == KdBounds::kTightBoxes || (tree.bounds == KdBounds::kAuto && has_so3);
-  }
 
   // The trial (the header). The tree is built from every scanned state.
   void start_trial() {
@@ -216,7 +216,7 @@ class AutoIndex final : public NearestNeighbors {
   // bound and the distances of (at least) the states it reports.
   double scan_price(std::size_t reported) const {
     const double n = double(linear_.size());
-    return prefilters_ && linear_.size() >= kPrefilterSize ? options_.bound_cost * n + double(reported) : n;
+    return prefilters_now() ? options_.bound_cost * n + double(reported) : n;
   }
   double tree_price(const NnStats& work) const {
     return double(work.dist_evals) + node_cost_ * double(work.nodes_visited);
@@ -298,7 +298,7 @@ class AutoIndex final : public NearestNeighbors {
   template <class Bound, class Visit>
   std::size_t scan(const double* q, Bound&& bound, Visit&& visit, std::size_t first = 0) const {
     const std::span<const Id> ids = linear_.ids();
-    const bool prefilter = prefilters_ && ids.size() >= kPrefilterSize;
+    const bool prefilter = prefilters_now();
     double lower[ScanBounds::kChunk];
     std::size_t evaluated = 0;
     for (std::size_t start = first; start < ids.size(); start += ScanBounds::kChunk) {

@@ -68,9 +68,14 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
     for (const Atom& a : atoms)
       for (int i = 0; i < a.state_size(); ++i) coordinate_weight_[a.offset + i] = a.weight;
     bounds_ = kd_tree_detail::AtomBounds(atoms);
-    tight_ = options_.bounds == KdBounds::kTightBoxes;
-    if (options_.bounds == KdBounds::kAuto)
-      for (const Atom& a : atoms) tight_ = tight_ || a.kind == AtomKind::kSO3;
+    tight_ = uses_tight_boxes(options_, atoms);
+  }
+
+  /// Whether a tree with these options over these atoms bounds its cells
+  /// by tight boxes (kAuto: iff an SO(3) atom), not by split planes.
+  static bool uses_tight_boxes(const KdTreeOptions& options, const std::vector<Atom>& atoms) {
+    if (options.bounds != KdBounds::kAuto) return options.bounds == KdBounds::kTightBoxes;
+    return std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
   }
 
   std::string name() const override { return "kd_tree"; }
