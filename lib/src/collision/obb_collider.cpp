@@ -108,29 +108,30 @@ bool ObbCollider::triangles_touch(int node_a, int node_b, TraversalCounts& count
   return fcl::detail::Intersect<double>::intersect_Triangle(p[0], p[1], p[2], q[0], q[1], q[2]);
 }
 
-NNCD_HOT_INLINE double ObbCollider::sphere_overlap(int ia, int ib) {
+NNCD_HOT_INLINE ObbCollider::SphereFit ObbCollider::sphere_fit(int ia, int ib) {
   const ObbHierarchy::Sphere& x = a_->spheres[ia];
   const ObbHierarchy::Sphere& y = b_->spheres[ib];
   const double reach = x.radius + y.radius + slack_;
-  return reach * reach - (mapped_centre(ib) - x.centre).squaredNorm();
+  return {(mapped_centre(ib) - x.centre).squaredNorm(), reach * reach};
 }
 
 NNCD_HOT_INLINE void ObbCollider::push_children(std::pair<int, int> first, std::pair<int, int> second,
                                                 TraversalCounts& counts) {
-  // The pair whose spheres overlap more (reach^2 - distance^2, no root
-  // needed for an order) is visited first, pushed last: a query in contact
-  // then reaches a touching pair sooner; a free query opens the same pairs
-  // in another order. Pairs whose spheres are apart are settled here, as
-  // apart() would settle them when popped; the others skip the sphere test
-  // when popped.
-  double o1 = sphere_overlap(first.first, first.second);
-  double o2 = sphere_overlap(second.first, second.second);
-  if (o2 > o1) {
+  // The pair whose spheres are closer for their size (centre distance over
+  // reach, compared squared and without a division) is visited first, pushed
+  // last: a query in contact then reaches a touching pair sooner. Closer in
+  // absolute overlap would prefer the larger spheres, which hold more that
+  // does not touch. A free query opens the same pairs in another order.
+  // Pairs whose spheres are apart are settled here, as apart() would settle
+  // them when popped; the others skip the sphere test when popped.
+  SphereFit f1 = sphere_fit(first.first, first.second);
+  SphereFit f2 = sphere_fit(second.first, second.second);
+  if (f2.distance2 * f1.reach2 < f1.distance2 * f2.reach2) {
     std::swap(first, second);
-    std::swap(o1, o2);
+    std::swap(f1, f2);
   }
-  for (const auto& [pair, overlap] : {std::pair{second, o2}, std::pair{first, o1}}) {
-    if (overlap < 0.0) {
+  for (const auto& [pair, fit] : {std::pair{second, f2}, std::pair{first, f1}}) {
+    if (fit.apart()) {
       ++counts.sphere_rejects;
       remember(pair.first, pair.second);
     } else {
@@ -140,7 +141,7 @@ NNCD_HOT_INLINE void ObbCollider::push_children(std::pair<int, int> first, std::
 }
 
 NNCD_HOT_INLINE bool ObbCollider::apart(int ia, int ib, TraversalCounts& counts) {
-  if (sphere_overlap(ia, ib) < 0.0) {
+  if (sphere_fit(ia, ib).apart()) {
     ++counts.sphere_rejects;
     return true;
   }

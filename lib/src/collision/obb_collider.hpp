@@ -18,11 +18,10 @@
 //  - the triangle pair that touched last is tried first (consecutive checks
 //    of a planner are close: a contact usually persists);
 //  - of the two child pairs of an opened pair, the one whose bounding
-//    spheres overlap deeper is visited first (FCL: always the left), so a
-//    query in contact reaches a touching pair sooner (40-45% fewer box
-//    tests on the generated puzzle and bug trap, 12-25% on the spiral and
-//    apartment, for RRT*'s motion checks); a free query opens the same
-//    pairs in another order;
+//    spheres are closer for their size (centre distance over radius sum) is
+//    visited first (FCL: always the left), so a query in contact reaches a
+//    touching pair sooner; a free query opens the same pairs in another
+//    order;
 //  - a free query starts where the last one stopped: the pairs it found
 //    apart or tested as leaves (its front, a cut of the tree of pairs, so
 //    every triangle pair lies below exactly one of them) are tested first,
@@ -101,9 +100,16 @@ class ObbCollider {
     bool spheres_overlap;  // its sphere test passed when it was pushed
   };
 
+  // A node pair's bounding spheres.
+  struct SphereFit {
+    double distance2;  // centre distance^2
+    double reach2;     // (radius sum + tolerance)^2
+    bool apart() const { return distance2 > reach2; }
+  };
+
   bool apart(int ia, int ib, TraversalCounts& counts);        // sphere, then FCL's box test
   bool boxes_apart(int ia, int ib, TraversalCounts& counts);  // FCL's box test alone
-  double sphere_overlap(int ia, int ib);  // reach^2 - centre distance^2: < 0 when the spheres are apart
+  SphereFit sphere_fit(int ia, int ib);
   void push_children(std::pair<int, int> first, std::pair<int, int> second, TraversalCounts& counts);
   void remember(int ia, int ib);  // onto the next front
   const std::array<Vec3, 3>& mapped_triangle(int t);
