@@ -20,6 +20,12 @@ const std::vector<std::string> kSpaces = {"R2",  "R3",  "R6",  "R9",  "R12",   "
 const std::vector<int> kSizes = {1000, 10000, 100000};
 // Queries whose work the counters report (the same ones on every machine).
 constexpr int kCountedQueries = 16;
+// Queries run untimed before the timed loop: more than auto's trial
+// (AutoIndexOptions::probe_queries), so that a static query is timed on the
+// structure auto settled on, not on its trial (docs/PERFORMANCE.md). The
+// cached index is rebuilt whenever another benchmark ran in between, as
+// random interleaving makes it do every repetition.
+constexpr int kWarmUpQueries = 64;
 
 enum class Op { kNearest, kKNearest, kWithin, kAllPairs, kBuild, kInsert };
 const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"}, {Op::kKNearest, "KNearest"},
@@ -76,6 +82,8 @@ void run_query(benchmark::State& state, const std::string& backend, const std::s
     benchmark::DoNotOptimize(out.data());
     benchmark::DoNotOptimize(pairs.data());
   };
+  const int warm_up = op == Op::kAllPairs ? 1 : kWarmUpQueries;
+  for (int w = 0; w < warm_up; ++w) query(static_cast<std::size_t>(w));
   std::size_t i = 0;
   for (auto _ : state) query(i++);
   // Counters from a fixed, untimed set of queries: how many iterations the
