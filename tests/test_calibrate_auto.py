@@ -2,8 +2,8 @@
 """tools/calibrate_auto.py on synthetic NN_Grow rows with known prices:
 
 - rows whose times are made from chosen prices (a distance's time per
-  space; a node visit costing plane or box node cost / (state size + 6)
-  distances; the bounded scan's pass bound_cost per state): the tool
+  space; a node visit costing plane node cost distances, or box node cost
+  / (state size + 6); the bounded scan's pass bound_cost per state): the tool
   recovers each price, per kind, as the median over its rows;
 - rows below --min-n are left out, a row without linear's counters is
   reported as skipped;
@@ -21,7 +21,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.path.join(ROOT, "tools", "calibrate_auto.py")
-PLANE, BOX, BOUND = 120.0, 45.0, 0.3
+PLANE, BOX, BOUND = 9.5, 45.0, 0.3
 # space: (state size, ns per distance, kd dist_evals and nodes per step)
 SPACES = {"R3": (3, 2.5, 40, 20), "R9": (9, 3.5, 600, 200), "SE3": (7, 20.0, 60, 30),
           "SE3^2": (14, 40.0, 150, 60), "SO3": (4, 15.0, 50, 25)}
@@ -30,7 +30,7 @@ SPACES = {"R3": (3, 2.5, 40, 20), "R9": (9, 3.5, 600, 200), "SE3": (7, 20.0, 60,
 def rows(spec, n, skew=1.0):
     size, dist_ns, kd_evals, kd_nodes = SPACES[spec]
     lin_evals = float(n)  # a scan step passes over about n states (two queries at n / 2)
-    node = (BOX if "SO3" in spec or "SE3" in spec else PLANE) / (size + 6.0)
+    node = BOX / (size + 6.0) if "SO3" in spec or "SE3" in spec else PLANE
     steps = {
         "linear": (dist_ns * lin_evals, lin_evals, 0.0),
         "kd_tree": (dist_ns * (kd_evals + node * kd_nodes) * skew, kd_evals, kd_nodes),

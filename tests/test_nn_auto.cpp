@@ -241,7 +241,7 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   const double evals = double(measured.stats().dist_evals), nodes = double(measured.stats().nodes_visited);
   const double per_node = (1.5 * 32 * 20 - evals) / nodes;  // distances per node visit
   ASSERT_GT(per_node, 0.0);
-  AutoIndex<RealVector> close(space, store, options_of(per_node * (3 + AutoIndex<RealVector>::kDistanceSteps), 20, 32));
+  AutoIndex<RealVector> close(space, store, options_of(per_node, 20, 32));  // split planes: in distances
   for (Id id = 0; id < 20; ++id) close.insert(id);
   int answered = 0;
   for (; close.on_trial() && answered < 40; ++answered) close.nearest(store[0]);

@@ -3,7 +3,8 @@
 
 `auto` (lib/include/nncd/nn/auto_index.hpp) scans, and from min_tree_size
 states tries a kd-tree: the tree stays if its counted work on the next
-queries, dist_evals + nodes_visited * node_cost / (state size + 6), is below
+queries, dist_evals + nodes_visited * node_cost (node_cost = plane_node_cost
+for split-plane bounds, box_node_cost / (state size + 6) for tight boxes), is below
 what the scan would have counted, n states per query (bound_cost * n where
 the scan bounds states first: products with an SO(3) atom). Its three
 prices are in distance evaluations, so they do not depend on how fast the
@@ -13,8 +14,8 @@ R-NN, insert) with the linear, kd_tree and auto_scan (auto held to its scan)
 rows and their counters, and prices each row:
 
   D          = linear's time per step / its distance evaluations per step
-  node cost  = (kd_tree's time per step / D - its dist_evals) / its nodes_visited
-               * (state size + 6)
+  node cost  = (kd_tree's time per step / D - its dist_evals) / its nodes_visited,
+               times (state size + 6) for box_node_cost
   bound_cost = (auto_scan's time per step / D - its dist_evals)
                / linear's dist_evals (the states a scan step passes over)
 
@@ -22,9 +23,10 @@ then takes the median of each over the rows of its kind: plane_node_cost
 over spaces without SO(3) (split-plane bounds), box_node_cost over spaces
 with it (tight boxes), bound_cost over products with SO(3). Rows below
 --min-n states are left out (a growth that small is mostly the first,
-nearly empty steps).
+nearly empty steps); the default, 300, keeps the sizes auto's trials are
+made at (150-600 states).
 
-  build/bin/bench --benchmark_filter='NN_Grow/(linear|kd_tree|auto_scan)/(R3|R6|R9|R16|SE3|SE3\\^2|SE3\\^4)/n:(1000|3000)$' \\
+  build/bin/bench --benchmark_filter='NN_Grow/(linear|kd_tree|auto_scan)/(R3|R6|R9|R16|SE3|SE3\\^2|SE3\\^4)/n:(300|1000)$' \\
       --benchmark_min_time=0.05 --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true \\
       --benchmark_out=grow.json --benchmark_out_format=json
   tools/calibrate_auto.py grow.json
@@ -92,12 +94,15 @@ def price(spec, per):
     what it needs."""
     if "linear" not in per or per["linear"][1] <= 0:
         return None, None, None
+    size = state_size(spec)  # reads the spec: an unreadable one is an error
     lin_ns, lin_evals, _ = per["linear"]
     dist_ns = lin_ns / lin_evals
     node = bound = None
     if "kd_tree" in per and per["kd_tree"][2] > 0:
         kd_ns, kd_evals, kd_nodes = per["kd_tree"]
-        node = max(0.0, kd_ns / dist_ns - kd_evals) / kd_nodes * (state_size(spec) + DISTANCE_STEPS)
+        node = max(0.0, kd_ns / dist_ns - kd_evals) / kd_nodes
+        if has_so3(spec):  # box_node_cost is per (state size + 6) distance steps
+            node *= size + DISTANCE_STEPS
     if "auto_scan" in per and bounds_first(spec):
         scan_ns, scan_evals, _ = per["auto_scan"]
         bound = max(0.0, scan_ns / dist_ns - scan_evals) / lin_evals
@@ -107,7 +112,7 @@ def price(spec, per):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("bench_json", help="Google Benchmark JSON with NN_Grow/linear, kd_tree and auto_scan rows")
-    ap.add_argument("--min-n", type=int, default=1000, help="the smallest growth priced (default 1000)")
+    ap.add_argument("--min-n", type=int, default=300, help="the smallest growth priced (default 300)")
     args = ap.parse_args(argv)
     try:
         with open(args.bench_json) as f:

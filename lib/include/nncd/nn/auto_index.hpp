@@ -31,15 +31,21 @@
 // node_cost and bound_cost are options of the registry entry; their
 // defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
 // family on the development machine, and the same tool fits them on any
-// other. A node visit (with the tree's upkeep on inserts, which the fit
-// takes in) costs about the same time whatever the state size, while a
-// distance costs about state size + 6 steps: so a node is priced at
-// node_cost / (state size + 6) distance evaluations. Its cost depends on how
-// the tree bounds a cell, from the split planes crossed (Euclidean and SO(2)
-// spaces) or from each child's tight box (spaces with an SO(3) atom), hence
-// one node_cost per kind. Fitted on uniform growths, these prices pick the
-// faster structure on RRT*'s own trees from R^4 to SE(3)^6, or one level
-// with it (docs/PERFORMANCE.md).
+// other. A node visit's cost (with the tree's upkeep on inserts, which the
+// fit takes in) depends on how the tree bounds a cell, hence one node_cost
+// per kind:
+//  - from the split planes crossed (Euclidean and SO(2) spaces), a node
+//    costs about as much as a distance whatever the state size (the fit
+//    from R^3 to R^16 at n = 300-1000: 8.1-12.1 distances; its upkeep
+//    widens boxes of the state's size), so plane_node_cost is in distance
+//    evaluations;
+//  - from each child's tight box (spaces with an SO(3) atom), a node costs
+//    about the same time whatever the state size, while a distance costs
+//    about state size + 6 steps: a node is priced at box_node_cost /
+//    (state size + 6) distance evaluations.
+// Fitted on uniform growths at the sizes trials are made at, these prices
+// pick the faster structure on RRT*'s own trees from R^3 to SE(3)^6, or one
+// level with it (docs/PERFORMANCE.md).
 //
 // An all-pairs self-join on a trial index is decided before it starts: the
 // trial tree answers probe_queries radius queries at indexed states spread
@@ -84,10 +90,10 @@ namespace nncd {
 struct AutoOptions {
   int min_tree_size = 150;  // the size of the first trial tree
   int probe_queries = 32;   // the queries a trial tree answers before auto decides
-  // A kd-tree node visit costs node_cost / (state size + kDistanceSteps)
-  // distance evaluations (the header): bounded by split planes, or by
-  // tight boxes (spaces with an SO(3) atom).
-  double plane_node_cost = 133.0;
+  // A kd-tree node visit, bounded by split planes: this many distance
+  // evaluations; bounded by tight boxes (spaces with an SO(3) atom):
+  // box_node_cost / (state size + kDistanceSteps) of them (the header).
+  double plane_node_cost = 8.7;
   double box_node_cost = 40.0;
   double bound_cost = 0.26;  // a state of the scan's bounding pass, in distance evaluations
   KdTreeOptions tree;        // the kd-tree's own options
@@ -102,9 +108,9 @@ class AutoIndex final : public NearestNeighbors {
         options_(options),
         bounded_scan_(has_rotation3(space_)),
         prefilters_(bounded_scan_ && space_.atoms().size() >= 2),
-        node_cost_((KdTree<S>::uses_tight_boxes(options.tree, space_.atoms()) ? options.box_node_cost
-                                                                              : options.plane_node_cost) /
-                   (space_.state_size() + kDistanceSteps)),
+        node_cost_(KdTree<S>::uses_tight_boxes(options.tree, space_.atoms())
+                       ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
+                       : options.plane_node_cost),
         next_trial_(first_trial()),
         linear_(space_, store),
         bounds_(space_.atoms()) {

@@ -39,11 +39,12 @@ NnBackendEntry auto_backend() {
         int_option("probe_queries", "the queries a trial tree answers before auto decides", 1, 1 << 20,
                    defaults.probe_queries),
         real_option("plane_node_cost",
-                    "a kd-tree node visit bounded by split planes costs this / (state size + 6) distance evaluations "
+                    "a kd-tree node visit bounded by split planes costs this many distance evaluations "
                     "(tools/calibrate_auto.py)",
                     defaults.plane_node_cost),
         real_option("box_node_cost",
-                    "the same for a node bounded by tight boxes (spaces with SO(3)) (tools/calibrate_auto.py)",
+                    "a node visit bounded by tight boxes (spaces with SO(3)) costs this / (state size + 6) distance "
+                    "evaluations (tools/calibrate_auto.py)",
                     defaults.box_node_cost),
         real_option("bound_cost",
                     "a state of the scan's bounding pass (products with SO(3)), in distance evaluations "
