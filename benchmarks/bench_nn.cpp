@@ -10,6 +10,7 @@
 
 #include "nn_backends.hpp"
 #include "nn_data.hpp"
+#include "nncd/nn/auto_index.hpp"
 #include "nncd/nn/factory.hpp"
 
 namespace nncd::bench {
@@ -20,12 +21,12 @@ const std::vector<std::string> kSpaces = {"R2",  "R3",  "R6",  "R9",  "R12",   "
 const std::vector<int> kSizes = {1000, 10000, 100000};
 // Queries whose work the counters report (the same ones on every machine).
 constexpr int kCountedQueries = 16;
-// Queries run untimed before the timed loop: more than auto's trial
-// (AutoIndexOptions::probe_queries), so that a static query is timed on the
+// Queries run untimed before the timed loop: twice auto's trial
+// (AutoOptions::probe_queries), so that a static query is timed on the
 // structure auto settled on, not on its trial (docs/PERFORMANCE.md). The
 // cached index is rebuilt whenever another benchmark ran in between, as
 // random interleaving makes it do every repetition.
-constexpr int kWarmUpQueries = 64;
+constexpr int kWarmUpQueries = 2 * AutoOptions{}.probe_queries;
 
 enum class Op { kNearest, kKNearest, kWithin, kAllPairs, kBuild, kInsert };
 const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"}, {Op::kKNearest, "KNearest"},

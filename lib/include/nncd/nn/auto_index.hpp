@@ -168,8 +168,8 @@ class AutoIndex final : public NearestNeighbors {
   static constexpr int kFewestProbes = 4;
   static constexpr double kFarBehind = 2.0;
 
-  /// A distance costs about state size + this many steps of a node visit's
-  /// (AutoOptions' node costs).
+  /// A distance costs about state size + this many steps of a tight-box
+  /// node visit's (AutoOptions::box_node_cost).
   static constexpr double kDistanceSteps = 6.0;
 
   /// Below this many states the scan goes without the lower bounds: their
