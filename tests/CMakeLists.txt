@@ -75,7 +75,13 @@ foreach(source ${nn_backend_tests})
 endforeach()
 
 nncd_test(test_fcl_checker test_fcl_checker.cpp alloc_counter.cpp)
-target_link_libraries(test_fcl_checker PRIVATE nncd::collision nncd_peers)
+target_link_libraries(test_fcl_checker PRIVATE nncd::collision nncd::scenario nncd_peers)
+target_compile_definitions(test_fcl_checker PRIVATE NNCD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
+# White-box: the FCL checker's start-cut grid, a private part of the area.
+nncd_test(test_cut_grid test_cut_grid.cpp)
+target_link_libraries(test_cut_grid PRIVATE nncd::collision)
+target_include_directories(test_cut_grid PRIVATE ${PROJECT_SOURCE_DIR}/lib/src/collision)
 
 nncd_test(test_local test_local.cpp)
 target_link_libraries(test_local PRIVATE nncd::local)

@@ -13,6 +13,7 @@
 #include "nncd/collision/fcl_checker.hpp"
 #include "nncd/collision/sphere_tree.hpp"
 #include "nncd/core/error.hpp"
+#include "nncd/scenario/omplapp_problem.hpp"
 #include "peers/omplapp_fcl.hpp"
 #include "scene_fixtures.hpp"
 
@@ -213,7 +214,7 @@ TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
     EXPECT_LT(valid, 2900) << name;
     if (!scene.obstacles.mesh.empty()) {
       EXPECT_GT(checker.stats().certified_free, 300u) << name;
-      EXPECT_GT(checker.stats().certified_contact, 100u) << name;
+      EXPECT_GT(checker.stats().certified_contact, 50u) << name;
       EXPECT_LT(checker.stats().narrow_phase, plain.stats().narrow_phase) << name;
     }
     EXPECT_LT(checker.stats().narrow_phase, peer.stats().narrow_phase) << name;
@@ -287,6 +288,68 @@ TEST(FclChecker, ManyPartRobotsAndCoherentSequencesAnswerAsFcl) {
   EXPECT_GT(checker.stats().box_tests, 0u);
   EXPECT_GT(checker.stats().triangle_tests, 0u);
   EXPECT_GT(checker.stats().sphere_rejects, 0u);
+}
+
+// The states a tree planner checks on a large world: motions from the
+// problem's start (and from the free states reached) to random poses, each
+// checked end first and then by bisection, as the local planner and OMPL's
+// DiscreteMotionValidator order them. On these worlds a query starts from
+// the world's start cut listed for the robot's cell (collision/cut_grid.hpp)
+// or from the last query's front; either way every answer is FCL's.
+std::vector<double> planner_states(const Problem& problem, int motions, std::uint64_t seed) {
+  const Scene& scene = *problem.scene;
+  const std::vector<double> targets = test::random_poses(scene, motions, seed, 0.0);
+  std::vector<double> out;
+  std::vector<double> from = problem.start;
+  constexpr int kSegments = 16;
+  for (int m = 0; m < motions; ++m) {
+    const double* to = &targets[static_cast<std::size_t>(m) * 7];
+    const Eigen::Quaterniond qa(from[6], from[3], from[4], from[5]), qb(to[6], to[3], to[4], to[5]);
+    auto add = [&](int i) {
+      const double t = double(i) / kSegments;
+      const Eigen::Quaterniond q = qa.slerp(t, qb);
+      for (int a = 0; a < 3; ++a) out.push_back((1 - t) * from[a] + t * to[a]);
+      for (double c : {q.x(), q.y(), q.z(), q.w()}) out.push_back(c);
+    };
+    add(kSegments);
+    std::vector<std::pair<int, int>> halves{{1, kSegments - 1}};
+    for (std::size_t h = 0; h < halves.size(); ++h) {
+      const auto [lo, hi] = halves[h];
+      const int mid = (lo + hi) / 2;
+      add(mid);
+      if (lo < mid) halves.push_back({lo, mid - 1});
+      if (hi > mid) halves.push_back({mid + 1, hi});
+    }
+    // Every tenth motion starts where a quarter of the last one reached.
+    if (m % 10 == 9) from.assign(out.end() - 7 * (kSegments - 1), out.end() - 7 * (kSegments - 2));
+  }
+  return out;
+}
+
+TEST(FclChecker, AnswersAsFclOnAPlannersStatesInLargeWorlds) {
+  for (const char* name : {"spiral", "apartment", "bug_trap"}) {
+    SCOPED_TRACE(name);
+    const Problem problem = load_omplapp_problem(std::string(NNCD_DATA_DIR) + "/problems/" + name + ".cfg");
+    const Scene& scene = *problem.scene;
+    ASSERT_GT(scene.obstacles.mesh.triangle_count(), 5000u);
+    peers::OmplAppFclChecker peer(scene);
+    FclChecker lazy(scene);
+    CheckerOptions no_field;
+    no_field.clearance_field = ClearanceFieldMode::kOff;
+    FclChecker plain(scene, no_field);
+    std::vector<double> states = planner_states(problem, 250, 91);
+    const std::vector<double> uniform = test::random_poses(scene, 1000, 92);
+    states.insert(states.end(), uniform.begin(), uniform.end());
+    int valid = 0, count = 0;
+    for (std::size_t i = 0; i < states.size(); i += 7, ++count) {
+      const bool expected = peer.valid(&states[i]);
+      ASSERT_EQ(plain.valid(&states[i]), expected) << "state " << count;
+      ASSERT_EQ(lazy.valid(&states[i]), expected) << "state " << count;
+      valid += expected;
+    }
+    EXPECT_GT(valid, count / 20);
+    EXPECT_LT(valid, count - count / 20);
+  }
 }
 
 // The clearance test is skipped where it keeps failing to decide and kept

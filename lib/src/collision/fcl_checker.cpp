@@ -152,7 +152,8 @@ class FclImpl final : public FclChecker::Impl {
       for (const auto& robot : robots_) robot_boxes_.push_back(hierarchy_of(*robot));
       if (world_) {
         world_boxes_ = hierarchy_of(*world_);
-        for (const auto& robot : robot_boxes_) world_colliders_.emplace_back(robot, world_boxes_);
+        for (std::size_t r = 0; r < robot_boxes_.size(); ++r)
+          world_colliders_.emplace_back(robot_boxes_[r], world_boxes_, start_cut_grid(r));
       }
       pair_colliders_.resize(robots_.size());
       for (std::size_t i = 0; i < robots_.size(); ++i)
@@ -472,6 +473,26 @@ class FclImpl final : public FclChecker::Impl {
     return false;
   }
 
+  // The world's start-cut grid for robot r (obb_collider.hpp): the one of an
+  // earlier robot whose root has the same radius, size and scale when there
+  // is one (copies of one robot, as the multi-robot scenes have), since the
+  // grid depends on nothing else of the robot.
+  std::shared_ptr<const detail::CutGrid> start_cut_grid(std::size_t r) {
+    const detail::ObbHierarchy& robot = robot_boxes_[r];
+    for (std::size_t q = 0; q < r; ++q) {
+      const detail::ObbHierarchy& other = robot_boxes_[q];
+      if (other.spheres[0].radius == robot.spheres[0].radius && other.boxes[0].size == robot.boxes[0].size &&
+          other.scale == robot.scale) {
+        grids_.push_back(grids_[q]);
+        return grids_.back();
+      }
+    }
+    std::optional<detail::CutGrid> grid =
+        detail::CutGrid::build(robot, world_boxes_, detail::ObbCollider::sphere_slack(robot, world_boxes_));
+    grids_.push_back(grid ? std::make_shared<const detail::CutGrid>(std::move(*grid)) : nullptr);
+    return grids_.back();
+  }
+
   // FCL's hierarchy as the collider reads it.
   static detail::ObbHierarchy hierarchy_of(const Model& model) {
     detail::ObbHierarchy out;
@@ -514,6 +535,7 @@ class FclImpl final : public FclChecker::Impl {
   // through the collider (obb_collider.hpp); the others through FCL.
   std::vector<detail::ObbHierarchy> robot_boxes_;
   detail::ObbHierarchy world_boxes_;
+  std::vector<std::shared_ptr<const detail::CutGrid>> grids_;     // per robot, shared where robots' roots agree
   std::vector<detail::ObbCollider> world_colliders_;              // per robot
   std::vector<std::vector<detail::ObbCollider>> pair_colliders_;  // [i][j - i - 1]
   std::vector<SphereTree> trees_;

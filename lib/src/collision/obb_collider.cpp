@@ -1,5 +1,7 @@
 #include "obb_collider.hpp"
 
+#include <algorithm>
+
 #include <fcl/fcl.h>
 
 // The traversal's steps, inlined into collide(): called per node pair, they
@@ -54,17 +56,16 @@ inline bool boxes_disjoint(const Eigen::Matrix3d& ax, const Vec3& a, const Eigen
 
 }  // namespace
 
-ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b)
+ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b, std::shared_ptr<const CutGrid> grid)
     : a_(&a),
       b_(&b),
+      slack_(sphere_slack(a, b)),
       centres_(b.spheres.size(), MappedCentre{Vec3::Zero(), 0, false}),
       triangle_stamp_(b.triangles.size(), 0),
       axes_(new Eigen::Matrix3d[b.boxes.size()]),
       triangles_(new std::array<Vec3, 3>[b.triangles.size()]) {
-  // Rounding in the sphere test is relative to the coordinates involved;
-  // the test only rejects pairs apart by more than this.
-  slack_ = 1e-9 * (1.0 + a.scale + b.scale);
-  stack_.reserve(kMaxFront + 256);
+  grid_ = std::move(grid);
+  stack_.reserve(kMaxFront + 256 + (grid_ ? grid_->longest() : 0));
   front_.reserve(kMaxFront);
   next_front_.reserve(kMaxFront);
 }
@@ -177,29 +178,45 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   }
   if (witness_.first >= 0 && triangles_touch(witness_.first, witness_.second, counts)) return true;
 
-  // Start from the last query's front when there is one (see the header),
-  // unless the root pair alone now sets the models apart.
+  // Where the traversal starts (see the header): the last query's front when
+  // this query is close to it; else the world's start cut listed for the
+  // robot's cell when there is a grid; else the root pair.
   stack_.clear();
   next_front_.clear();
   recording_ = true;
-  // Only when this query is close to the last: how far any point of b (within
-  // its root sphere) moved in a's frame, against a tenth of a's root radius.
-  // Far jumps (uniform samples) leave the front deep for nothing.
+  // Close: how far any point of b (within its root sphere) moved in a's
+  // frame, against a tenth of a's root radius. Far jumps (uniform samples)
+  // leave the front deep for nothing.
   const ObbHierarchy::Sphere& rb = b_->spheres[0];
   const double moved = (t_ - last_t_).norm() + (r_ - last_r_).norm() * (rb.centre.norm() + rb.radius);
   last_r_ = r_;
   last_t_ = t_;
-  const bool from_front = !front_.empty() && moved < 0.1 * a_->spheres[0].radius;
-  if (from_front) {
-    if (apart(0, 0, counts)) {
+  bool from_front = !front_.empty() && moved < 0.1 * a_->spheres[0].radius;
+  if (grid_) {
+    // a's root centre in b's frame (x_a = r_ x_b + t_). A front recorded
+    // from one cell's list covers the pairs below that list only.
+    const std::int64_t cell = grid_->cell(r_.transpose() * (a_->spheres[0].centre - t_));
+    from_front = from_front && cell == front_cell_;
+    front_cell_ = cell;
+    if (!from_front) {
+      const std::span<const int> nodes = grid_->nodes(cell);
+      if (nodes.empty()) {  // nothing of b within reach of a's root sphere
+        front_.clear();
+        return false;
+      }
+      for (auto it = nodes.rbegin(); it != nodes.rend(); ++it) stack_.push_back({0, *it, false});
+    }
+  } else if (from_front) {
+    if (apart(0, 0, counts)) {  // the root pair alone now sets the models apart
       front_.assign(1, {0, 0});
       return false;
     }
-    for (auto it = front_.rbegin(); it != front_.rend(); ++it)  // popped in the order recorded
-      stack_.push_back({it->first, it->second, false});
   } else {
     stack_.push_back({0, 0, false});
   }
+  if (from_front)
+    for (auto it = front_.rbegin(); it != front_.rend(); ++it)  // popped in the order recorded
+      stack_.push_back({it->first, it->second, false});
   while (!stack_.empty()) {
     const Pending p = stack_.back();
     const int ia = p.a, ib = p.b;

@@ -22,6 +22,12 @@
 //    visited first (FCL: always the left), so a query in contact reaches a
 //    touching pair sooner; a free query opens the same pairs in another
 //    order;
+//  - a query against a large world starts below the world's root: the
+//    topmost world nodes smaller than the robot's root (where FCL's rule
+//    starts splitting the robot) are listed per cell of a grid, and a query
+//    starts from the pairs (robot root, node) of its cell's list
+//    (cut_grid.hpp), skipping the walk down the world with the robot's
+//    whole box that FCL makes on every query;
 //  - a free query starts where the last one stopped: the pairs it found
 //    apart or tested as leaves (its front, a cut of the tree of pairs, so
 //    every triangle pair lies below exactly one of them) are tested first,
@@ -36,39 +42,16 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Geometry>
 
-#include "nncd/collision/mesh.hpp"
+#include "cut_grid.hpp"
+#include "obb_hierarchy.hpp"
 
 namespace nncd::detail {
-
-/// A bounding-volume hierarchy of oriented boxes, copied from an FCL BVHModel
-/// (fcl_checker.cpp builds it; node 0 is the root, as in FCL). Stored as two
-/// arrays by node: the bounding spheres, which every pair a traversal meets
-/// reads (32 bytes a node, two to a cache line), and the boxes with the
-/// tree's links, which only pairs whose spheres overlap read. On a world of
-/// 40,000 triangles the hierarchy is megabytes; the sphere tests that settle
-/// most pairs then touch a third of the memory one record a node would.
-struct ObbHierarchy {
-  struct Sphere {         // about the box's centre, holding the box
-    Vec3 centre;          // FCL's To
-    double radius = 0.0;  // extent.norm()
-  };
-  struct Box {
-    Eigen::Matrix3d axis;  // columns: the box's axes, in the model frame
-    Vec3 extent;           // half sizes along the axes
-    double size = 0.0;     // FCL's OBB::size(): extent.squaredNorm(), the descent rule
-    int first_child = 0;   // FCL's encoding: >= 0 children first_child, first_child + 1; < 0 leaf of -(t + 1)
-    bool leaf() const { return first_child < 0; }
-    int triangle() const { return -(first_child + 1); }
-  };
-  std::vector<Sphere> spheres;                 // by node
-  std::vector<Box> boxes;                      // by node
-  std::vector<std::array<Vec3, 3>> triangles;  // by FCL's primitive id, model frame
-  double scale = 1.0;                          // largest coordinate magnitude, for tolerances
-};
 
 /// Counts of one traversal, added to by collide().
 struct TraversalCounts {
@@ -80,7 +63,17 @@ struct TraversalCounts {
 /// Queries of model a against model b; holds the per-query caches of b.
 class ObbCollider {
  public:
-  ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b);
+  /// `grid` (may be null: every query starts at the root pair) is b's start
+  /// cut for a's root (CutGrid::build(a, b, sphere_slack(a, b))); robots of
+  /// one root radius and size share it.
+  ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b, std::shared_ptr<const CutGrid> grid = nullptr);
+
+  /// The sphere test's absolute tolerance for a against b.
+  static double sphere_slack(const ObbHierarchy& a, const ObbHierarchy& b) {
+    // Rounding in the sphere test is relative to the coordinates involved;
+    // the test only rejects pairs apart by more than this.
+    return 1e-9 * (1.0 + a.scale + b.scale);
+  }
 
   /// Whether a at pose ta and b at pose tb touch, by FCL's rules.
   bool collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& tb, TraversalCounts& counts);
@@ -134,6 +127,8 @@ class ObbCollider {
   std::size_t root_front_size_ = 0;      // the front a traversal from the root left
   bool recording_ = true;                // false once the next front overflowed
   std::pair<int, int> witness_{-1, -1};  // leaf pair of the last contact
+  std::shared_ptr<const CutGrid> grid_;  // where a query starts, when the world is large
+  std::int64_t front_cell_ = -1;         // the grid cell front_ was recorded from
 };
 
 }  // namespace nncd::detail
