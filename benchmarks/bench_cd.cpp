@@ -14,10 +14,11 @@
 // with its default options, and the peer; LP every checker of surfaces (as
 // FCL) and the hypercube's.
 // Scenarios are the paper's four and the OMPL.app-format problems of data/
-// (cfg:<name>). Checkers: fcl (nncd), omplapp_fcl (the peer), box, ccd_gjk, ccd_mpr where
-// the scene has the shapes they need, hypercube on the hypercube. Poses are
-// uniform samples of the problem's space (fixed seed), cycled; motions go
-// from a valid sample a twentieth of the space's extent towards another sample.
+// (cfg:<name>), and the user's own .cfg files named in NNCD_BENCH_PROBLEMS
+// (bench_problems.hpp; e.g. OMPL.app's resources/3D), cfg:<file name>. Checkers: fcl (nncd), omplapp_fcl (the peer),
+// box, ccd_gjk, ccd_mpr where the scene has the shapes they need, hypercube on the hypercube. Poses are uniform samples
+// of the problem's space (fixed seed), cycled; motions go from a valid sample a twentieth of the space's extent towards
+// another sample.
 //   CDSetup/<scenario spec>/<checker>           problem load (meshes through
 //                                                 assimp) to the first answer
 // Counters (machine independent, from the pool, untimed):
@@ -271,7 +272,10 @@ void add(const std::string& name, F body) {
 }
 
 const bool registered = [] {
-  for (const std::string& spec : kScenarios) {
+  std::vector<std::string> specs = kScenarios;
+  for (const std::string& spec : user_problem_specs()) specs.push_back(spec);
+  add_user_problem_errors("CD");
+  for (const std::string& spec : specs) {
     Problem problem;
     try {
       problem = load_problem(spec);

@@ -123,7 +123,8 @@ const std::vector<std::string> kPeerScenarios = {"hypercube:d=4,mu=0.25", "hyper
                                                  "cubicles:robots=2"};
 // Mesh problems of the character users bring (data/README.md): RRT* only,
 // nncd's against OMPL's, each on its own CD (nncd's FCL checker; FCL as
-// OMPL.app calls it), and OMPL's on nncd's checker (ompl_RRTstar_nncd_cd).
+// OMPL.app calls it), and OMPL's on nncd's checker (ompl_RRTstar_nncd_cd); the
+// user's own .cfg files (NNCD_BENCH_PROBLEMS, bench_problems.hpp) join them.
 const std::vector<std::string> kMeshScenarios = {"cfg:puzzle", "cfg:apartment", "cfg:spiral", "cfg:bug_trap"};
 // Where NN is most of RRT*'s run: the open rooms of Figs. 4-5 at OMPL.app's
 // scale, each robot in its own section (trees that keep growing), two and
@@ -282,6 +283,7 @@ const bool registered = [] {
   // Before any OMPL RNG exists (static initialisation creates none).
   ompl::RNG::setSeed(kSeed);
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  add_user_problem_errors("Chi");
   for (const std::size_t n : kSizes) {
     for (const std::string& spec : kScenarios)
       std::apply(
@@ -312,7 +314,9 @@ const bool registered = [] {
           add_chi(std::string("ompl_").append(peer.name), spec, n,
                   [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
     }
-    for (const std::string& spec : kMeshScenarios) {
+    std::vector<std::string> meshes = kMeshScenarios;
+    for (const std::string& spec : user_problem_specs()) meshes.push_back(spec);
+    for (const std::string& spec : meshes) {
       const RrtStarPlanner rrt;
       add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });
       for (const peers::OmplPeer& peer : peers::ompl_peers())

@@ -44,6 +44,21 @@ add_test(NAME cli.collide_prints_answers
          COMMAND sh -c "printf '0.5,0.5\\n0.1,0.1\\n' > cli_poses.csv; $<TARGET_FILE:nncd> collide --scenario hypercube:d=2 --poses cli_poses.csv")
 set_tests_properties(cli.collide_prints_answers PROPERTIES PASS_REGULAR_EXPRESSION "^0\n1\n$")
 
+# bench runs the user's own OMPL.app problem files (NNCD_BENCH_PROBLEMS,
+# benchmarks/bench_problems.hpp): a folder's .cfg files join the mesh
+# families, and a path it cannot run fails a benchmark naming it.
+if(TARGET bench)
+  add_test(NAME bench.user_problems_join_the_mesh_families COMMAND $<TARGET_FILE:bench> --benchmark_list_tests)
+  set_tests_properties(bench.user_problems_join_the_mesh_families PROPERTIES
+    ENVIRONMENT "NNCD_BENCH_PROBLEMS=${CMAKE_CURRENT_SOURCE_DIR}/data/omplapp/3D"
+    PASS_REGULAR_EXPRESSION "CD/cfg:cubicles/omplapp_fcl/m:1356\n.*CDSetup/cfg:cubicles/fcl.*Chi/ompl_RRTstar/cfg:cubicles/n:10000")
+  add_test(NAME bench.user_problems_bad_path_is_named
+           COMMAND $<TARGET_FILE:bench> --benchmark_filter=NNCD_BENCH_PROBLEMS)
+  set_tests_properties(bench.user_problems_bad_path_is_named PROPERTIES
+    ENVIRONMENT "NNCD_BENCH_PROBLEMS=/no/such/folder"
+    PASS_REGULAR_EXPRESSION "CD/NNCD_BENCH_PROBLEMS/error:0 .*NNCD_BENCH_PROBLEMS: /no/such/folder is neither a .cfg file nor a folder")
+endif()
+
 # The generated benchmark problems of data/ are what their generator writes
 # (tools/make_mesh_problems.py), byte for byte.
 add_test(NAME data.mesh_problems_regenerate
