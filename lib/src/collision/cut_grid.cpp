@@ -84,7 +84,6 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
     int node;
   };
   std::vector<Listing> listed;
-  listed.reserve(static_cast<std::size_t>(budget) + 1);
   double cell = kCellPerRadius * root;
   for (int growth = 0;; ++growth, cell *= kCellGrowth) {
     if (growth > kMaxGrowths) return std::nullopt;
@@ -106,8 +105,10 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
       estimate += e.prod() + 2.0 * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) * rho +
                   std::numbers::pi * e.sum() * rho * rho + 4.0 / 3.0 * std::numbers::pi * rho * rho * rho;
     }
-    if (estimate / (cell * cell * cell) > 1.5 * budget) continue;
+    estimate /= cell * cell * cell;
+    if (estimate > 1.5 * budget) continue;
     listed.clear();
+    listed.reserve(static_cast<std::size_t>(std::min(1.2 * estimate, budget)) + 1);
     bool within = true;
     for (std::size_t i = 0; i < cut.size() && within; ++i) {
       const int n = cut[i];
