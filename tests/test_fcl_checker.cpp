@@ -214,6 +214,7 @@ TEST(FclChecker, AnswersExactlyAsOmplAppFclOnEveryPose) {
     EXPECT_LT(valid, 2900) << name;
     if (!scene.obstacles.mesh.empty()) {
       EXPECT_GT(checker.stats().certified_free, 300u) << name;
+      // (Fewer since traversals got cheaper: the gate keeps the field less.)
       EXPECT_GT(checker.stats().certified_contact, 50u) << name;
       EXPECT_LT(checker.stats().narrow_phase, plain.stats().narrow_phase) << name;
     }
@@ -291,7 +292,8 @@ TEST(FclChecker, ManyPartRobotsAndCoherentSequencesAnswerAsFcl) {
 }
 
 // The states a tree planner checks on a large world: motions from the
-// problem's start (and from the free states reached) to random poses, each
+// problem's start (every tenth motion from the middle state of the one
+// before, free or not: only answers are compared) to random poses, each
 // checked end first and then by bisection, as the local planner and OMPL's
 // DiscreteMotionValidator order them. On these worlds a query starts from
 // the world's start cut listed for the robot's cell (collision/cut_grid.hpp)
@@ -320,7 +322,8 @@ std::vector<double> planner_states(const Problem& problem, int motions, std::uin
       if (lo < mid) halves.push_back({lo, mid - 1});
       if (hi > mid) halves.push_back({mid + 1, hi});
     }
-    // Every tenth motion starts where a quarter of the last one reached.
+    // Every tenth motion starts at the middle of the last one (t = 8/16,
+    // the second state checked).
     if (m % 10 == 9) from.assign(out.end() - 7 * (kSegments - 1), out.end() - 7 * (kSegments - 2));
   }
   return out;
@@ -337,9 +340,15 @@ TEST(FclChecker, AnswersAsFclOnAPlannersStatesInLargeWorlds) {
     CheckerOptions no_field;
     no_field.clearance_field = ClearanceFieldMode::kOff;
     FclChecker plain(scene, no_field);
+    // The grid is in use on these worlds (and absent on a small one, below).
+    EXPECT_GT(lazy.start_cut_bytes(), 0u);
+    EXPECT_EQ(lazy.start_cut_bytes(), plain.start_cut_bytes());
     std::vector<double> states = planner_states(problem, 250, 91);
-    const std::vector<double> uniform = test::random_poses(scene, 1000, 92);
-    states.insert(states.end(), uniform.begin(), uniform.end());
+    // Uniform poses, and a random walk of small steps: consecutive queries
+    // then start from the last one's front, within a grid cell or across
+    // into the next.
+    for (const auto& more : {test::random_poses(scene, 1000, 92), random_walk(scene, 1500, 93, 0.03)})
+      states.insert(states.end(), more.begin(), more.end());
     int valid = 0, count = 0;
     for (std::size_t i = 0; i < states.size(); i += 7, ++count) {
       const bool expected = peer.valid(&states[i]);
@@ -350,6 +359,8 @@ TEST(FclChecker, AnswersAsFclOnAPlannersStatesInLargeWorlds) {
     EXPECT_GT(valid, count / 20);
     EXPECT_LT(valid, count - count / 20);
   }
+  const Problem small = load_omplapp_problem(std::string(NNCD_DATA_DIR) + "/problems/l_slot.cfg");
+  EXPECT_EQ(FclChecker(*small.scene).start_cut_bytes(), 0u);
 }
 
 // The clearance test is skipped where it keeps failing to decide and kept

@@ -57,10 +57,14 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
   const double root = a.spheres[0].radius;
   if (!(root > 0.0)) return std::nullopt;
   // A root centre farther than this from a node's box keeps the robot's
-  // root sphere, and so its box, off that box: FCL's box test then sets the
-  // pair apart (its own tolerance, 1e-6 of the extents, is covered), and so
-  // would the sphere test. Listed by boxes rather than by spheres: a large
-  // flat leaf (a wall's triangle) reaches the cells of a slab, not of a ball.
+  // root sphere off that box, and so every robot triangle (inside the root
+  // box, inside the sphere) off every world triangle below the node (inside
+  // its box): no pair below (root, node) can touch. The terms past `root`
+  // are room for rounding (of the boxes as FCL fits them, of the mapped
+  // centre), not FCL's box-test tolerance: a pair that tolerance lets
+  // through holds no touching triangles either. Listed by boxes rather than
+  // by spheres: a large flat leaf (a wall's triangle) reaches the cells of
+  // a slab, not of a ball.
   auto reach = [&](int n) { return root + 1e-6 * (root + b.boxes[n].extent.sum()) + 2.0 * slack; };
   // Each node's box, as an axis-aligned box about its centre.
   std::vector<Vec3> half(cut.size());
@@ -71,6 +75,11 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
     region.extend(b.spheres[cut[i]].centre - half[i]);
     region.extend(b.spheres[cut[i]].centre + half[i]);
   }
+  // Meshes are read with finite coordinates only (io/mesh_io.hpp); made-up
+  // hierarchies are checked too, since the casts below need finite sizes.
+  for (int n : cut)
+    if (!b.spheres[n].centre.allFinite() || !b.boxes[n].extent.allFinite() || !b.boxes[n].axis.allFinite())
+      return std::nullopt;
   if (!region.sizes().allFinite()) return std::nullopt;
   const double budget =
       std::clamp(kEntriesPerTriangle * static_cast<double>(b.triangles.size()), kMinEntries, kMaxEntries);

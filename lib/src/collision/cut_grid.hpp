@@ -16,14 +16,15 @@
 // pairs (robot root, listed node) instead of walking down; one whose cell
 // lists nothing, or that lies outside the grid, is free at once.
 //
-// Answers are unchanged: a pair FCL would open below the start cut has the
-// robot's root paired with that node's start-cut ancestor on its way (the
-// walk splits the world's node exactly while it is not smaller than the
-// robot's root), so that pair's boxes overlap (within FCL's box test's
-// tolerance, which the listing covers): the robot's root box, inside its
-// root sphere, reaches the node's box, and the node is listed. A query that
-// starts from the list tests that pair itself, and some pairs FCL would
-// have set apart higher up, which costs a test and changes nothing.
+// Answers are unchanged. A contact is a robot triangle touching a world
+// triangle; the robot's triangle lies in its root box, so in its root
+// sphere, and the world's in the box of its start-cut ancestor, so the root
+// sphere reaches that box and the node is listed in the query's cell. From
+// the pair (robot root, node) the traversal descends as FCL's would below
+// it (the walk splits the world's node exactly while it is not smaller
+// than the robot's root), so it reaches the touching pair. A query that
+// starts from the list also tests some pairs FCL would have set apart
+// higher up, which costs a test and changes nothing.
 //
 // Memory: 4 bytes a cell and 4 a listed node, within a budget of 64 listed
 // nodes a world triangle (at least 64K, at most 2M: 16 MB); robots whose

@@ -117,6 +117,7 @@ struct FclChecker::Impl {
   double setup_seconds = 0.0;
   double field_seconds = 0.0;  // building the clearance field, wherever it happened
   virtual bool field_built() const = 0;
+  virtual std::size_t start_cut_bytes() const = 0;
 };
 
 namespace {
@@ -174,6 +175,14 @@ class FclImpl final : public FclChecker::Impl {
   }
 
   bool field_built() const override { return use_field_; }
+
+  std::size_t start_cut_bytes() const override {
+    std::size_t bytes = 0;
+    for (std::size_t r = 0; r < grids_.size(); ++r)
+      if (grids_[r] && std::find(grids_.begin(), grids_.begin() + r, grids_[r]) == grids_.begin() + r)
+        bytes += grids_[r]->bytes();  // a shared grid once
+    return bytes;
+  }
 
   bool takes_margins() const override { return !std::is_void_v<DistanceNode>; }
 
@@ -601,5 +610,7 @@ double FclChecker::setup_seconds() const { return impl_->setup_seconds; }
 double FclChecker::field_seconds() const { return impl_->field_seconds; }
 
 bool FclChecker::field_built() const { return impl_->field_built(); }
+
+std::size_t FclChecker::start_cut_bytes() const { return impl_->start_cut_bytes(); }
 
 }  // namespace nncd

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <fcl/fcl.h>
+#include <Eigen/LU>
 
 // The traversal's steps, inlined into collide(): called per node pair, they
 // are a few multiplications each, and a call per step costs as much again.
@@ -193,9 +194,12 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
   last_t_ = t_;
   bool from_front = !front_.empty() && moved < 0.1 * a_->spheres[0].radius;
   if (grid_) {
-    // a's root centre in b's frame (x_a = r_ x_b + t_). A front recorded
-    // from one cell's list covers the pairs below that list only.
-    const std::int64_t cell = grid_->cell(r_.transpose() * (a_->spheres[0].centre - t_));
+    // a's root centre in b's frame (x_a = r_ x_b + t_), by solving rather
+    // than by r_'s transpose: a pose's quaternion need not be of unit norm
+    // (FCL takes the matrix it gives as it is), and then r_ is not a
+    // rotation. A front recorded from one cell's list covers the pairs
+    // below that list only.
+    const std::int64_t cell = grid_->cell(r_.partialPivLu().solve(a_->spheres[0].centre - t_));
     from_front = from_front && cell == front_cell_;
     front_cell_ = cell;
     if (!from_front) {

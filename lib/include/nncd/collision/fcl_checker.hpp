@@ -17,6 +17,7 @@
 // With margin > 0, contact means "closer than margin" (FCL distance queries
 // where the clearance test cannot decide).
 
+#include <cstddef>
 #include <memory>
 
 #include "nncd/collision/checker.hpp"
@@ -47,6 +48,10 @@ class FclChecker final : public Checker {
   /// Whether the clearance field is in use: at once under
   /// clearance_field=on, after enough traversals under lazy, never under off.
   bool field_built() const;
+  /// Bytes of the start-cut grids (where a traversal against the world
+  /// starts, docs/DESIGN.md "The FCL checker"): 0 when the world is too
+  /// small for one (or the bounding volume is not OBBRSS or OBB).
+  std::size_t start_cut_bytes() const;
 
   struct Impl;  // one per bounding-volume type, in fcl_checker.cpp
 
