@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include <fcl/fcl.h>
-#include <Eigen/LU>
 
 // The traversal's steps, inlined into collide(): called per node pair, they
 // are a few multiplications each, and a call per step costs as much again.
@@ -53,6 +52,15 @@ inline bool boxes_disjoint(const Eigen::Matrix3d& ax, const Vec3& a, const Eigen
     }
   }
   return false;
+}
+
+// x with m x = v, by Cramer's rule on m's columns: for the near-rotations
+// it is given, as exact as a factorisation and a few times cheaper.
+inline Vec3 solve(const Eigen::Matrix3d& m, const Vec3& v) {
+  const Vec3 c0 = m.col(0), c1 = m.col(1), c2 = m.col(2);
+  const Vec3 c12 = c1.cross(c2);
+  const double inverse_det = 1.0 / c0.dot(c12);
+  return inverse_det * Vec3(v.dot(c12), c0.dot(v.cross(c2)), c0.dot(c1.cross(v)));
 }
 
 }  // namespace
@@ -199,7 +207,7 @@ bool ObbCollider::collide(const Eigen::Isometry3d& ta, const Eigen::Isometry3d& 
     // (FCL takes the matrix it gives as it is), and then r_ is not a
     // rotation. A front recorded from one cell's list covers the pairs
     // below that list only.
-    const std::int64_t cell = grid_->cell(r_.partialPivLu().solve(a_->spheres[0].centre - t_));
+    const std::int64_t cell = grid_->cell(solve(r_, a_->spheres[0].centre - t_));
     from_front = from_front && cell == front_cell_;
     front_cell_ = cell;
     if (!from_front) {
