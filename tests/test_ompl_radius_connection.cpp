@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <memory>
@@ -95,8 +96,12 @@ struct Checked {
   std::size_t queries = 0, neighbours = 0;
 };
 
-// P plans to `milestones` with the rule installed; every neighbourhood its
-// strategy returns is compared with the brute-force one.
+// P plans until its strategy has answered `milestones` queries (OMPL's PRM
+// also adds the states of its expansion phase's bounce walks without asking
+// the strategy, and enters that phase after a fixed time: a budget in
+// milestones would leave a slow run, under ASan on a loaded machine, fewer
+// queries); every neighbourhood its strategy returns is compared with the
+// brute-force one.
 template <class P>
 Checked plan_checking_every_neighbourhood(double side, nncd::Connection connection, double eta, std::size_t milestones,
                                           bool expect_projection) {
@@ -112,6 +117,7 @@ Checked plan_checking_every_neighbourhood(double side, nncd::Connection connecti
 
   auto inner = planner.connectionStrategy_;
   Checked checked;
+  std::atomic<std::size_t> answered{0};  // read by PRM's solution thread through the termination condition
   using Vertex = typename P::Vertex;
   planner.setConnectionStrategy([&](const Vertex m) -> const std::vector<Vertex>& {
     const std::vector<Vertex>& got = inner(m);
@@ -133,9 +139,10 @@ Checked plan_checking_every_neighbourhood(double side, nncd::Connection connecti
     EXPECT_EQ(sorted, expected) << "milestone " << m << " of " << planner.milestoneCount();
     ++checked.queries;
     checked.neighbours += got.size();
+    ++answered;
     return got;
   });
-  planner.solve(ob::PlannerTerminationCondition([&] { return planner.milestoneCount() >= milestones; }));
+  planner.solve(ob::PlannerTerminationCondition([&] { return answered >= milestones; }));
   return checked;
 }
 
