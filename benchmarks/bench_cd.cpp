@@ -272,10 +272,8 @@ void add(const std::string& name, F body) {
 }
 
 const bool registered = [] {
-  std::vector<std::string> specs = kScenarios;
-  for (const std::string& spec : user_problem_specs()) specs.push_back(spec);
   add_user_problem_errors("CD");
-  for (const std::string& spec : specs) {
+  for (const std::string& spec : with_user_problems(kScenarios)) {
     Problem problem;
     try {
       problem = load_problem(spec);

@@ -314,9 +314,7 @@ const bool registered = [] {
           add_chi(std::string("ompl_").append(peer.name), spec, n,
                   [=, &peer](benchmark::State& s) { run_peer(s, peer, spec, n); });
     }
-    std::vector<std::string> meshes = kMeshScenarios;
-    for (const std::string& spec : user_problem_specs()) meshes.push_back(spec);
-    for (const std::string& spec : meshes) {
+    for (const std::string& spec : with_user_problems(kMeshScenarios)) {
       const RrtStarPlanner rrt;
       add_chi(rrt.name, spec, n, [=](benchmark::State& s) { run_nncd(s, rrt, spec, n); });
       for (const peers::OmplPeer& peer : peers::ompl_peers())

@@ -71,11 +71,11 @@ inline const UserProblems& user_problems() {
   return all;
 }
 
-/// The cfg:<name> specs of the user's problems (user_problems()), sorted.
-inline std::vector<std::string> user_problem_specs() {
-  std::vector<std::string> out;
-  for (const auto& [name, path] : user_problems().paths) out.push_back("cfg:" + name);
-  return out;
+/// `specs`, then the cfg:<name> specs of the user's problems
+/// (user_problems()), sorted.
+inline std::vector<std::string> with_user_problems(std::vector<std::string> specs) {
+  for (const auto& [name, path] : user_problems().paths) specs.push_back("cfg:" + name);
+  return specs;
 }
 
 /// A scenario spec (scenario.hpp), or cfg:<name> for data/problems/<name>.cfg

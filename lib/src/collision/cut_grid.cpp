@@ -56,6 +56,11 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
   if (cut.size() < kMinCut) return std::nullopt;
   const double root = a.spheres[0].radius;
   if (!(root > 0.0)) return std::nullopt;
+  // Meshes are read with finite coordinates only (io/mesh_io.hpp); made-up
+  // hierarchies are checked too, since the casts below need finite sizes.
+  for (int n : cut)
+    if (!b.spheres[n].centre.allFinite() || !b.boxes[n].extent.allFinite() || !b.boxes[n].axis.allFinite())
+      return std::nullopt;
   // A root centre farther than this from a node's box keeps the robot's
   // root sphere off that box, and so every robot triangle (inside the root
   // box, inside the sphere) off every world triangle below the node (inside
@@ -75,11 +80,6 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
     region.extend(b.spheres[cut[i]].centre - half[i]);
     region.extend(b.spheres[cut[i]].centre + half[i]);
   }
-  // Meshes are read with finite coordinates only (io/mesh_io.hpp); made-up
-  // hierarchies are checked too, since the casts below need finite sizes.
-  for (int n : cut)
-    if (!b.spheres[n].centre.allFinite() || !b.boxes[n].extent.allFinite() || !b.boxes[n].axis.allFinite())
-      return std::nullopt;
   if (!region.sizes().allFinite()) return std::nullopt;
   const double budget =
       std::clamp(kEntriesPerTriangle * static_cast<double>(b.triangles.size()), kMinEntries, kMaxEntries);
@@ -99,7 +99,6 @@ std::optional<CutGrid> CutGrid::build(const ObbHierarchy& a, const ObbHierarchy&
     const Vec3 dims = (region.sizes() / cell).array().ceil().max(1.0);
     if (dims.prod() > budget) continue;
     for (int k = 0; k < 3; ++k) grid.dims_[k] = static_cast<std::int64_t>(dims[k]);
-    grid.cell_ = cell;
     grid.inverse_cell_ = 1.0 / cell;
     // A cell lists the node when its centre is within reach plus half the
     // cell's diagonal of the box: then so is every point of the cell.

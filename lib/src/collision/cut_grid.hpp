@@ -77,7 +77,7 @@ class CutGrid {
 
  private:
   Vec3 origin_ = Vec3::Zero();
-  double cell_ = 1.0, inverse_cell_ = 1.0;
+  double inverse_cell_ = 1.0;  // cells per unit length
   std::int64_t dims_[3] = {0, 0, 0};
   std::vector<std::uint32_t> offsets_;  // per cell, into nodes_ (one more than cells)
   std::vector<int> nodes_;              // start-cut nodes, cell by cell

@@ -1,6 +1,7 @@
 #include "obb_collider.hpp"
 
 #include <algorithm>
+#include <span>
 
 #include <fcl/fcl.h>
 
@@ -72,8 +73,8 @@ ObbCollider::ObbCollider(const ObbHierarchy& a, const ObbHierarchy& b, std::shar
       centres_(b.spheres.size(), MappedCentre{Vec3::Zero(), 0, false}),
       triangle_stamp_(b.triangles.size(), 0),
       axes_(new Eigen::Matrix3d[b.boxes.size()]),
-      triangles_(new std::array<Vec3, 3>[b.triangles.size()]) {
-  grid_ = std::move(grid);
+      triangles_(new std::array<Vec3, 3>[b.triangles.size()]),
+      grid_(std::move(grid)) {
   stack_.reserve(kMaxFront + 256 + (grid_ ? grid_->longest() : 0));
   front_.reserve(kMaxFront);
   next_front_.reserve(kMaxFront);
