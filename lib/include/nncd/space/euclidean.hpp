@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "nncd/space/box_gaps.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -88,10 +89,13 @@ class Euclidean {
   /// A lower bound of distance(q, x) over every x in the box [lo, hi] (for
   /// trees): here exact, the distance to the box.
   double box_lower_bound(const double* q, const double* lo, const double* hi) const {
+    constexpr int kChunk = 8;
+    double gap[kChunk];
     double sum = 0.0;
-    for (int i = 0; i < size(); ++i) {
-      const double gap = q[i] < lo[i] ? lo[i] - q[i] : (q[i] > hi[i] ? q[i] - hi[i] : 0.0);
-      sum += N == Norm::kL2 ? gap * gap : gap;
+    for (int start = 0; start < size(); start += kChunk) {
+      const int n = std::min(kChunk, size() - start);
+      box_gaps::gaps(q + start, lo + start, hi + start, n, gap);  // no branch per coordinate (box_gaps.hpp)
+      for (int i = 0; i < n; ++i) sum += N == Norm::kL2 ? gap[i] * gap[i] : gap[i];
     }
     return N == Norm::kL2 ? std::sqrt(sum) : sum;
   }

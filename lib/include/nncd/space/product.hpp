@@ -26,7 +26,7 @@ class Product {
       if (!(w > 0.0)) throw std::invalid_argument("Product: weights must be positive");
     int offset = 0;
     for_each([&](std::size_t i, const auto& part) {
-      offsets_[i] = offset;
+      offsets_[i] = offset;  // kOffsets[i] too where every part's size is static
       offset += part.state_size();
     });
     state_size_ = offset;
@@ -60,19 +60,18 @@ class Product {
   }
 
   void interpolate(const double* a, const double* b, double t, double* out) const {
-    for_each([&](std::size_t i, const auto& part) {
-      part.interpolate(a + offsets_[i], b + offsets_[i], t, out + offsets_[i]);
-    });
+    for_each(
+        [&](std::size_t i, const auto& part) { part.interpolate(a + offset(i), b + offset(i), t, out + offset(i)); });
   }
 
   void sample(Rng& rng, double* out) const {
-    for_each([&](std::size_t i, const auto& part) { part.sample(rng, out + offsets_[i]); });
+    for_each([&](std::size_t i, const auto& part) { part.sample(rng, out + offset(i)); });
   }
 
   double box_lower_bound(const double* q, const double* lo, const double* hi) const {
     double sum = 0.0;
     for_each([&](std::size_t i, const auto& part) {
-      sum += weights_[i] * part.box_lower_bound(q + offsets_[i], lo + offsets_[i], hi + offsets_[i]);
+      sum += weights_[i] * part.box_lower_bound(q + offset(i), lo + offset(i), hi + offset(i));
     });
     return sum;
   }
@@ -80,14 +79,14 @@ class Product {
   double box_box_lower_bound(const double* lo1, const double* hi1, const double* lo2, const double* hi2) const {
     double sum = 0.0;
     for_each([&](std::size_t i, const auto& part) {
-      const int o = offsets_[i];
+      const int o = offset(i);
       sum += weights_[i] * part.box_box_lower_bound(lo1 + o, hi1 + o, lo2 + o, hi2 + o);
     });
     return sum;
   }
 
   void canonicalize(double* x) const {
-    for_each([&](std::size_t i, const auto& part) { part.canonicalize(x + offsets_[i]); });
+    for_each([&](std::size_t i, const auto& part) { part.canonicalize(x + offset(i)); });
   }
 
   double extent() const {
@@ -111,13 +110,13 @@ class Product {
  private:
   template <std::size_t... I>
   double distance_impl(const double* a, const double* b, std::index_sequence<I...>) const {
-    return ((weights_[I] * std::get<I>(parts_).distance(a + offsets_[I], b + offsets_[I])) + ...);
+    return ((weights_[I] * std::get<I>(parts_).distance(a + offset(I), b + offset(I))) + ...);
   }
 
   template <std::size_t I>
   double within_impl(const double* a, const double* b, double bound, double partial) const {
     const double share = share_of(bound, partial, weights_[I]);
-    const double part = std::get<I>(parts_).distance_within(a + offsets_[I], b + offsets_[I], share);
+    const double part = std::get<I>(parts_).distance_within(a + offset(I), b + offset(I), share);
     if (part > share) return std::numeric_limits<double>::infinity();
     const double term = weights_[I] * part;
     const double sum = I == 0 ? term : partial + term;  // the order of distance()'s fold
@@ -127,6 +126,21 @@ class Product {
     } else {
       return sum;
     }
+  }
+
+  // Where every part's size is static, the offsets are constants: after
+  // inlining, a product's per-part loops (distances, box bounds) then read
+  // no offset from memory.
+  static constexpr std::array<int, kParts> kOffsets = [] {
+    std::array<int, kParts> out{};
+    int offset = 0;
+    std::size_t i = 0;
+    ((out[i++] = offset, offset += Parts::kStaticSize), ...);
+    return out;
+  }();
+  int offset(std::size_t i) const {
+    if constexpr (kStaticSize != kDynamic) return kOffsets[i];
+    return offsets_[i];
   }
 
   template <class F>

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "nncd/space/box_gaps.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -82,15 +83,16 @@ class SO3 {
 
   /// box_lower_bound before its asin: the squared chord from q or -q to the
   /// box. A tree compares it with lower_key_limit(bound) and so takes no
-  /// asin per node. The gaps are max() chains, not branches: q against a
-  /// box's faces is a coin toss the branch predictor keeps losing.
+  /// asin per node. The gaps are taken two coordinates at a time, without
+  /// branches (box_gaps.hpp).
   double box_lower_key(const double* q, const double* lo, const double* hi) const {
+    double p[4], m[4];
+    box_gaps::gaps<1>(q, lo, hi, 4, p);
+    box_gaps::gaps<-1>(q, lo, hi, 4, m);
     double plus = 0.0, minus = 0.0;
     for (int i = 0; i < 4; ++i) {
-      const double p = std::max(std::max(lo[i] - q[i], q[i] - hi[i]), 0.0);
-      const double m = std::max(std::max(lo[i] + q[i], -q[i] - hi[i]), 0.0);
-      plus += p * p;
-      minus += m * m;
+      plus += p[i] * p[i];
+      minus += m[i] * m[i];
     }
     return std::min(plus, minus);
   }
