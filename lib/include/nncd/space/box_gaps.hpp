@@ -21,8 +21,10 @@ namespace nncd::box_gaps {
 
 /// gap[i] = max(lo[i] - s q[i], s q[i] - hi[i], 0) for i in [0, n), s = +1
 /// or -1 (the gaps of -q: SO(3)'s double cover).
+/// Always inlined: it runs per child box, and as a call it cost 2-5% of an
+/// SE(3) query.
 template <int Sign = 1>
-inline void gaps(const double* q, const double* lo, const double* hi, int n, double* gap) {
+[[gnu::always_inline]] inline void gaps(const double* q, const double* lo, const double* hi, int n, double* gap) {
   static_assert(Sign == 1 || Sign == -1);
   int i = 0;
 #if defined(__SSE2__)

@@ -131,7 +131,6 @@ class SO3 {
 
  private:
   static double square(double x) { return x * x; }
-  static double gap(double x, double lo, double hi) { return x < lo ? lo - x : (x > hi ? x - hi : 0.0); }
   // acos|q.p| loses digits near 1: a dot product rounded by ~1e-16 moves the
   // computed distance by up to ~2e-8. Bounds give that much away, so that no
   // tree ever prunes a state whose *computed* distance would have won.
