@@ -85,7 +85,7 @@ class SO3 {
   /// box. A tree compares it with lower_key_limit(bound) and so takes no
   /// asin per node. The gaps are taken two coordinates at a time, without
   /// branches (box_gaps.hpp).
-  double box_lower_key(const double* q, const double* lo, const double* hi) const {
+  [[gnu::always_inline]] double box_lower_key(const double* q, const double* lo, const double* hi) const {
     double p[4], m[4];
     box_gaps::gaps<1>(q, lo, hi, 4, p);
     box_gaps::gaps<-1>(q, lo, hi, 4, m);
