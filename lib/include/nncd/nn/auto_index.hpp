@@ -94,7 +94,7 @@ struct AutoOptions {
   // evaluations; bounded by tight boxes (spaces with an SO(3) atom):
   // box_node_cost / (state size + kDistanceSteps) of them (the header).
   double plane_node_cost = 8.7;
-  double box_node_cost = 40.0;
+  double box_node_cost = 5.9;
   double bound_cost = 0.26;  // a state of the scan's bounding pass, in distance evaluations
   KdTreeOptions tree;        // the kd-tree's own options
 };
