@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <type_traits>
 
+#include "nncd/space/box_gaps.hpp"
 #include "nncd/space/dispatch.hpp"
 #include "space_fixtures.hpp"
 
@@ -276,6 +279,72 @@ TYPED_TEST(SpaceProperties, BoxBoundsAreLowerBounds) {
     }
   }
   EXPECT_GT(pruned, this->n);  // the bounds are not all zero
+}
+
+// The branch-free gaps (space/box_gaps.hpp) against the scalar formulas the
+// box bounds used before: for q inside, on a face, outside and at +-0 of
+// boxes with lo <= hi, every squared gap and every gap added to +0 is the
+// same double, so trees prune exactly as before. For every n from 1 to 17:
+// the SSE2 pairs, the scalar tail and the chunking of dynamic R^d.
+double old_gap(double q, double lo, double hi) { return q < lo ? lo - q : (q > hi ? q - hi : 0.0); }
+double old_mirror_gap(double q, double lo, double hi) { return std::max(std::max(lo + q, -q - hi), 0.0); }
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+TEST(BoxGaps, SquaresAreTheScalarFormulasBitForBit) {
+  Rng rng(5);
+  int outside = 0, on_face = 0;
+  for (int n = 1; n <= 17; ++n)
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> q(n), lo(n), hi(n), plus(n), minus(n);
+      for (int i = 0; i < n; ++i) {
+        const double a = rng.uniform(-1.0, 1.0), b = rng.uniform(-1.0, 1.0);
+        lo[i] = std::min(a, b);
+        hi[i] = std::max(a, b);
+        switch ((trial + i) % 6) {
+          case 0:
+            q[i] = lo[i];
+            break;  // on a face
+          case 1:
+            q[i] = hi[i];
+            break;
+          case 2:
+            q[i] = trial % 2 ? 0.0 : -0.0, lo[i] = -0.0, hi[i] = 0.0;
+            break;
+          default:
+            q[i] = rng.uniform(-1.5, 1.5);
+            break;  // inside or outside
+        }
+        on_face += q[i] == lo[i] || q[i] == hi[i];
+        outside += q[i] < lo[i] || q[i] > hi[i];
+      }
+      box_gaps::gaps<1>(q.data(), lo.data(), hi.data(), n, plus.data());
+      box_gaps::gaps<-1>(q.data(), lo.data(), hi.data(), n, minus.data());
+      for (int i = 0; i < n; ++i) {
+        const double want = old_gap(q[i], lo[i], hi[i]), mirror = old_mirror_gap(q[i], lo[i], hi[i]);
+        ASSERT_EQ(bits(plus[i] * plus[i]), bits(want * want)) << "n = " << n << ", coordinate " << i;
+        ASSERT_EQ(bits(0.0 + plus[i]), bits(0.0 + want)) << "n = " << n << ", coordinate " << i;
+        ASSERT_EQ(bits(minus[i] * minus[i]), bits(mirror * mirror)) << "n = " << n << ", coordinate " << i;
+      }
+      // The spaces' bounds, summed in coordinate order, are the old loops'.
+      double l2 = 0.0, l1 = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double g = old_gap(q[i], lo[i], hi[i]);
+        l2 += g * g;
+        l1 += g;
+      }
+      EXPECT_EQ(bits(Euclidean<>(n).box_lower_bound(q.data(), lo.data(), hi.data())), bits(std::sqrt(l2)));
+      EXPECT_EQ(bits(Euclidean<kDynamic, Norm::kL1>(n).box_lower_bound(q.data(), lo.data(), hi.data())), bits(l1));
+      if (n == 4) {
+        double p = 0.0, m = 0.0;
+        for (int i = 0; i < 4; ++i) {
+          p += old_gap(q[i], lo[i], hi[i]) * old_gap(q[i], lo[i], hi[i]);
+          m += old_mirror_gap(q[i], lo[i], hi[i]) * old_mirror_gap(q[i], lo[i], hi[i]);
+        }
+        EXPECT_EQ(bits(SO3().box_lower_key(q.data(), lo.data(), hi.data())), bits(std::min(p, m)));
+      }
+    }
+  EXPECT_GT(outside, 1000);  // every case was met
+  EXPECT_GT(on_face, 1000);
 }
 
 // SO(3)'s squared-chord key decides "past the bound" as the exact arc does,

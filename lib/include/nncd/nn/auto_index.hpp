@@ -39,10 +39,14 @@
 //    from R^3 to R^16 at n = 300-1000: 8.1-12.1 distances; its upkeep
 //    widens boxes of the state's size), so plane_node_cost is in distance
 //    evaluations;
-//  - from each child's tight box (spaces with an SO(3) atom), a node costs
-//    about the same time whatever the state size, while a distance costs
-//    about state size + 6 steps: a node is priced at box_node_cost /
-//    (state size + 6) distance evaluations.
+//  - from each child's tight box (spaces with an SO(3) atom), a node is
+//    priced at box_node_cost / (state size + 6) distance evaluations (a
+//    distance costs about state size + 6 steps). Since box bounds lost
+//    their branches the fit no longer gives one number of steps: SE(3)
+//    fits 15-19, SE(3)^2 and SE(3)^4 0-6, where the tree loses on its
+//    distances alone whatever the price. The default is the tool's median,
+//    5.9; at SE(3)'s own 16 auto kept the scan on SE(3) to 3000 states,
+//    1.2x slower than the tree there (docs/PERFORMANCE.md).
 // Fitted on uniform growths at the sizes trials are made at, these prices
 // pick the faster structure on RRT*'s own trees from R^3 to SE(3)^6, or one
 // level with it (docs/PERFORMANCE.md).

@@ -7,9 +7,11 @@
 // about half the time (SE(3) k-NN spent half its time in its box bounds).
 // SSE2 is in every x86-64 (Debian's baseline); elsewhere the scalar loop.
 //
-// The gaps are the scalar ones exactly (a max is exact), and callers sum
-// their squares in coordinate order, so every bound is the same double as
-// before, bit for bit: trees prune and count exactly as the oracle tests saw.
+// For finite q and boxes with lo <= hi, each gap is the scalar formula's up
+// to the sign of a zero (a max is exact), so its square is the same double;
+// callers sum the squares in coordinate order, so every bound is the scalar
+// loop's, bit for bit, and trees visit and count exactly the same
+// (tests/test_space.cpp checks the gaps; ci/bench-compare the counts).
 
 #include <algorithm>
 
@@ -31,7 +33,7 @@ template <int Sign = 1>
   const __m128d zero = _mm_setzero_pd();
   for (; i + 2 <= n; i += 2) {
     __m128d x = _mm_loadu_pd(q + i);
-    if constexpr (Sign < 0) x = _mm_sub_pd(zero, x);  // -q exactly: 0 - q is -q for every finite q but -0
+    if constexpr (Sign < 0) x = _mm_xor_pd(x, _mm_set1_pd(-0.0));  // -q exactly: the sign bit flipped
     const __m128d below = _mm_sub_pd(_mm_loadu_pd(lo + i), x);
     const __m128d above = _mm_sub_pd(x, _mm_loadu_pd(hi + i));
     _mm_storeu_pd(gap + i, _mm_max_pd(_mm_max_pd(below, above), zero));

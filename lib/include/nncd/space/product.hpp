@@ -4,6 +4,7 @@
 // after another in the state; the distance is a fold that inlines.
 
 #include <array>
+#include <cassert>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
@@ -26,10 +27,11 @@ class Product {
       if (!(w > 0.0)) throw std::invalid_argument("Product: weights must be positive");
     int offset = 0;
     for_each([&](std::size_t i, const auto& part) {
-      offsets_[i] = offset;  // kOffsets[i] too where every part's size is static
+      offsets_[i] = offset;
       offset += part.state_size();
     });
     state_size_ = offset;
+    assert(kStaticSize == kDynamic || offsets_ == kOffsets);
   }
 
   template <std::size_t I>
@@ -133,6 +135,7 @@ class Product {
   // no offset from memory.
   static constexpr std::array<int, kParts> kOffsets = [] {
     std::array<int, kParts> out{};
+    if (kStaticSize == kDynamic) return out;  // not read: the offsets come from the parts
     int offset = 0;
     std::size_t i = 0;
     ((out[i++] = offset, offset += Parts::kStaticSize), ...);
