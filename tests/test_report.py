@@ -181,6 +181,35 @@ class BothStacksSection(unittest.TestCase):
         self.assertIn("nncd, mu = 0.25: NN's share of the total rises", text)
         self.assertIn("80% at d = 16", text)
 
+    def test_fig5_is_judged_at_the_largest_group_only(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.stacks import pair_section, share_judge
+
+        def verdicts_for(largest_nn_s):
+            records = []
+            # mu = 0.25: NN's share rises but stays below a half; mu = 0.5 (the largest group): NN ends
+            # at largest_nn_s of 1 s of CD.
+            for d, small, large in ((2, 0.1, 0.2), (4, 0.2, 0.5), (8, 0.3, largest_nn_s)):
+                for seed in (1, 2):
+                    for exp in ("sprm_star_hypercube", "sprm_star_hypercube_ompl"):
+                        for mu, nn_s in ((0.25, small), (0.5, large)):
+                            r = self.run_record(exp, d, seed, 1.0, 1000, 1.0, 100, nn_s)
+                            r["job"]["point"]["mu"] = mu
+                            records.append(r)
+            with tempfile.TemporaryDirectory() as tmp:
+                body, verdicts = pair_section(Study({}, records), Figures(tmp), "sprm_star_hypercube_ompl",
+                                              "sprm_star_hypercube", "Fig. 5", "d", "d", "mu", {"connect": "knn"},
+                                              "PRMstar", share_judge(1))
+            return "\n".join(b for b in body if b), verdicts
+
+        text, verdicts = verdicts_for(3.0)  # 3/4 of the run at the largest mu and d
+        self.assertEqual(verdicts, {"nncd": "**Agrees.**", "OMPL": "**Agrees.**"})
+        self.assertIn("23% at d = 8 (not judged: the paper's figure is one mu, judged at the largest)", text)
+        _, verdicts = verdicts_for(0.6)  # rises, but 3/8 of the run
+        self.assertEqual(verdicts, {"nncd": "**Differs.**", "OMPL": "**Differs.**"})
+
     def test_fig6a_agrees_where_the_peak_is_inside_the_range(self):
         sys.path.insert(0, os.path.join(ROOT, "tools"))
         from nncd_report.plots import Figures
@@ -224,6 +253,54 @@ class BothStacksSection(unittest.TestCase):
     def test_other_work_same_cost_is_the_algorithm(self):
         text, _ = self.section(3.0, 3.0)  # three times the calls at the same seconds per call
         self.assertIn("comes from the algorithm: different work", text)
+
+
+class Fig1OnTwoCheckers(unittest.TestCase):
+    """Fig. 1 runs on two checkers with the same answers: the verdict names the one where NN's time passes
+    CD's, and the why gives the break-even (#CD / #R-NN) and each checker's cost per call."""
+
+    def test_agrees_on_the_checker_where_an_rnn_call_outweighs_the_cd_calls(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.plots import Figures
+        from nncd_report.runs import Study
+        from nncd_report.sections.mplb import section_mplb
+        records = []
+        for samples, vertices in ((1000, 100), (2000, 200), (4000, 400)):
+            for checker, cd_s in (("fcl", 4.0), ("box", 0.1)):
+                for seed in (1, 2):
+                    rnn = 2 * vertices
+                    nn_s = 1e-5 * vertices ** 2  # an R-NN call costs 5 us per vertex
+                    time_s = {"nn": 0.0, "knn": 0.0, "rnn": nn_s, "ap": 0.0, "cd": cd_s * vertices / 100,
+                              "cd_in_lp": 0.8 * cd_s * vertices / 100, "lp": cd_s * vertices / 100, "graph": 0.0,
+                              "other": 0.0}
+                    time_s["total"] = nn_s + time_s["cd"]
+                    counts = {"nn": 0, "knn": 0, "rnn": rnn, "ap": 0, "cd": 40 * rnn, "cd_in_lp": 32 * rnn,
+                              "lp": 5 * rnn}
+                    records.append({"job": {"experiment": "mplb_grid3d", "seed": seed,
+                                            "point": {"samples": samples, "checker": checker}},
+                                    "result": {"chi": nn_s / time_s["cd"], "counts": counts, "time_s": time_s,
+                                               "vertices": vertices, "solved": True, "cost": 1.0}})
+        with tempfile.TemporaryDirectory() as tmp:
+            text = section_mplb(Study({}, records), Figures(tmp)).markdown()
+            for name in ("fig1_mplb_breakdown", "fig1_mplb_breakdown_box"):
+                self.assertTrue(os.path.exists(os.path.join(tmp, "figures", name + ".png")), name)
+        self.assertIn("**Agrees with `box`; differs with `fcl`.**", text)
+        # At n = 400: fcl's CD call 500 us (16 s over 32,000 calls), an R-NN call 2 ms (1.6 s over 800), worth
+        # 4 CD calls: NN 7.7% of the run (LP's own work is a fifth of CD's here); box's CD call 12.5 us, so
+        # the R-NN call is worth 160 and NN is 77%.
+        self.assertIn("NN takes 7.7% of the run against CD's 77%; an R-NN call costs 2,000 us and a CD call 500 us, "
+                      "so an R-NN call is worth 4 CD calls", text)
+        self.assertIn("NN takes 77% of the run against CD's 19%; an R-NN call costs 2,000 us and a CD call 12.5 us, "
+                      "so an R-NN call is worth 160 CD calls", text)
+        self.assertIn("more than #CD / #R-NN CD calls: 40 here, where 80% of the CD calls are inside LP", text)
+        self.assertIn("(n = 12,800) 44.7", text)
+
+    def test_points_without_a_checker_are_fcls(self):
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        from nncd_report.runs import Point
+        from nncd_report.sections.mplb import checker_of
+        self.assertEqual(checker_of(Point({"samples": 1000})), "fcl")
+        self.assertEqual(checker_of(Point({"samples": 1000, "checker": "box"})), "box")
 
 
 class Fig9bOnBothStacks(unittest.TestCase):

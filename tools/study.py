@@ -163,20 +163,36 @@ def mplb_grid3d(mode, scenes):
     # samples (the paper's 1,600 ... 12,800). On grid3d:cells=2 about 1
     # sample in 11 is valid, so the samples drawn are ~11 n; MPLB solves
     # from ~1,700 valid samples, and its LP counts are the paper's order.
+    # Every point runs on two exact checkers that give the same answers, so
+    # the same runs at two costs of a CD call: FCL over the grid's triangle
+    # meshes (the paper's kind of CD) and the analytic box test (the grid is
+    # boxes; ~25x cheaper a call). Fig. 1's shares hang on that cost: NN
+    # takes more time than CD once an R-NN call costs more than #CD / #R-NN
+    # CD calls (the report computes both).
     ns = [5000, 10000, 20000, 40000, 80000] if mode == "quick" else [20000, 40000, 80000, 160000]
     scenario = "grid3d:cells=2"
-    return [({"samples": n}, plan("mplb", scenario, n, *PAPER_BATCH), f"mplb_grid3d {scenario} samples={n}", "nncd_mplb",
-             n / 2300) for n in ns]
+    return [({"samples": n, "checker": checker},
+             plan("mplb", scenario, n, *PAPER_BATCH, "--checker", checker),
+             f"mplb_grid3d {scenario} samples={n} checker={checker}", "nncd_mplb",
+             n / (2300 if checker == "fcl" else 5000))
+            for checker in MPLB_CHECKERS for n in ns]
 
 
-def rrt_star_against_d(name, scene, on_omplapp=False):
+# Fig. 1's two checkers: the default one first (the report's main series).
+MPLB_CHECKERS = ("fcl", "box")
+
+
+QUICK_ITERATIONS = (2000, 5000, 10000, 20000)
+
+
+def rrt_star_against_d(name, scene, on_omplapp=False, quick_iterations=QUICK_ITERATIONS):
     """Fig. 4, Fig. 5, Table 3: RRT* on a cubicles scene, l = 1..6 robots
     (d = 6 l; the paper's l = 2..6, l = 1 as a reference where the tree
     grows), for several N (Fig. 5 and Table 3 at the largest); on OMPL.app's
     cubicles.cfg, with l copies of its robot in sections of its world, when
     the user has it and on_omplapp."""
     def build(mode, scenes):
-        iterations = [2000, 5000, 10000, 20000] if mode == "quick" else [10000, 20000, 40000, 80000]
+        iterations = list(quick_iterations) if mode == "quick" else [10000, 20000, 40000, 80000]
         out = []
         for robots in range(1, 7):
             for n in iterations:
@@ -197,24 +213,30 @@ def rrt_star_against_d(name, scene, on_omplapp=False):
 # furnished cubicles (partitions, beams, desks) is more cluttered per robot
 # than OMPL.app's: with l >= 2 robots RRT* rarely extends there. Its open
 # rooms (furniture=0: walls and doorways only) are closer to OMPL.app's; the
-# study runs both.
+# study runs both. There the tree grows at every d, and Fig. 5's claim is
+# the paper's at N = 80K, so quick mode goes on to N = 40K (a run of 1-7 s).
 CUBICLES = "cubicles:scale=25,sections=1,"
+OPEN_ROOMS = CUBICLES + "furniture=0,"
+OPEN_ROOMS_QUICK = QUICK_ITERATIONS + (40000,)
 rrt_star_cubicles_d = rrt_star_against_d("rrt_star_cubicles_d", CUBICLES, on_omplapp=True)
-rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", CUBICLES + "furniture=0,")
+rrt_star_cubicles_open_d = rrt_star_against_d("rrt_star_cubicles_open_d", OPEN_ROOMS,
+                                              quick_iterations=OPEN_ROOMS_QUICK)
 
 
-def rrt_star_against_d_ompl(name, scene, on_omplapp=False):
+def rrt_star_against_d_ompl(name, scene, on_omplapp=False, quick_iterations=QUICK_ITERATIONS):
     """Figs. 4, 5 on the paper's stack: OMPL's RRTstar with R-NN (the paper
     counts #R-NN), the same scenes and iterations."""
     def build(mode, scenes):
+        nncd_jobs = rrt_star_against_d(name, scene, on_omplapp, quick_iterations)(mode, scenes)
         return [(point, argv + list(OMPL_STACK) + list(OMPLAPP_CHECKER) + ["--connect", "rnn"], log, "ompl_RRTstar",
                  est)
-                for point, argv, log, _, est in rrt_star_against_d(name, scene, on_omplapp)(mode, scenes)]
+                for point, argv, log, _, est in nncd_jobs]
     return build
 
 
 rrt_star_cubicles_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_d_ompl", CUBICLES, on_omplapp=True)
-rrt_star_cubicles_open_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_open_d_ompl", CUBICLES + "furniture=0,")
+rrt_star_cubicles_open_d_ompl = rrt_star_against_d_ompl("rrt_star_cubicles_open_d_ompl", OPEN_ROOMS,
+                                                        quick_iterations=OPEN_ROOMS_QUICK)
 
 
 def sprm_star_hypercube(mode, scenes):

@@ -32,6 +32,13 @@ def fmt_count(x):
     return f"{x / 1000:.1f}K" if x < 1e5 else f"{x / 1000:,.0f}K"
 
 
+def parse_count(text):
+    """A count as the paper prints it, back to a number: "4.2K" -> 4200, "1,105K" -> 1105000, "12,800" -> 12800."""
+    t = text.replace(",", "").strip()
+    scale = 1000 if t.endswith("K") else 1
+    return float(t.rstrip("K")) * scale
+
+
 def fmt_stat(s, digits=3):
     return DASH if s is None else f"{fmt(s.mean, digits)} [{fmt(s.lo, digits)}, {fmt(s.hi, digits)}]"
 

@@ -47,7 +47,8 @@ def nn_share_of_total(r):
 
 def share_judge(sign):
     """Fig. 5: NN's share of the run has the paper's trend and, read literally ("most of the time"), is
-    above a half at the largest x."""
+    above a half at the largest x. The paper's figure is one N (its Table 3's 80K): only the largest group
+    decides, the smaller ones are reported."""
     def judge(pts, x):
         tr = trend(pts, by_point(x), nn_share_of_total)
         last = pts[-1].mean(nn_share_of_total) if pts else None
@@ -56,6 +57,7 @@ def share_judge(sign):
                         if last is not None else f"NN's share of the total {tr}")
     judge.claim = lambda x: f"NN's share of the run {trend_word(sign)} with {x} to most of the time"
     judge.y, judge.ylabel, judge.slug = nn_share_of_total, "T_NN / total", "nn_share"
+    judge.largest_group_only = True
     return judge
 
 
@@ -129,9 +131,10 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
     groups = study.values(ompl_exp, group) if group else [None]
     series, verdicts, words, differs_on = [], {}, [], {}
     for stack, exp in (("nncd", nncd_exp), ("OMPL", ompl_exp)):
-        flags, any_runs = [], False
+        flags, any_runs, judged_runs = [], False, False
         agreeing, differing = [], []
         differs_on[stack] = differing
+        judged = groups[-1:] if group and getattr(judge, "largest_group_only", False) else groups
         for g in groups:
             sel = dict(where, **({group: g} if group else {}))
             pts = sorted((p for p in study.of(exp, **sel) if p.runs), key=lambda p: p.point[x])
@@ -140,6 +143,10 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
             series.append((label, [(p.point[x], p) for p in pts]))
             any_runs = any_runs or bool(pts)
             agrees, said = judge(pts, x)
+            if g not in judged:
+                words.append(f"{label}: {said} (not judged: the paper's figure is one {group}, judged at the largest)")
+                continue
+            judged_runs = judged_runs or bool(pts)
             flags.append(agrees)
             words.append(f"{label}: {said}")
             if pts:
@@ -148,7 +155,7 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
                 (agreeing if agrees else differing).append(where_g)
         # The paper's claim, at every group (every N, mu, sequence); where it
         # holds at some groups only, the verdict names them.
-        verdicts[stack] = verdict(all(flags) if any_runs else None)
+        verdicts[stack] = verdict(all(flags) if any_runs and judged_runs else None)
         if agreeing and differing and group:
             verdicts[stack] = f"**Agrees at {', '.join(agreeing)}; differs at {', '.join(differing)}.**"
     slug = ompl_exp + ("_" + "_".join(str(v) for v in where.values()) if where else "")
