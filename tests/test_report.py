@@ -405,6 +405,18 @@ class LazySection(unittest.TestCase):
         self.assertIn("| cubicles | 2 | 2000 | 6.01 | 100 | 50 ms | 8 | 80.8 ms (110) | 9.9 |", text)
         self.assertIn("K-NN / heuristic is 3 at eta = 1, 9.9 at eta = 2", text)
         self.assertIn("grows with the neighbours a larger eta buys it", text)
+        # eta = 3 slower than eta = 2 (K-NN / eta 3 below 9.9): not "grows", the best eta is named.
+        for n, seconds, c in ((1000, 0.07, 126.0), (2000, 0.14, 100.0)):
+            for seed in (1, 2):
+                records.append({"job": {"experiment": "lazy_sprm_star_cost_eta", "seed": seed,
+                                        "point": {"scenario": "cubicles", "connect": "rnn-heuristic", "eta": 3.0,
+                                                  "n": n}},
+                                "result": {"solved": True, "cost": c, "time_s": {"total": seconds}, "vertices": n // 3,
+                                           "edges": n * 3, "radius": 4.0, "scenario": "cubicles"}})
+        with tempfile.TemporaryDirectory() as tmp:
+            text = section_lazy(Study({}, records), Figures(tmp)).markdown()
+        self.assertNotIn("grows with the neighbours a larger eta buys it", text)
+        self.assertIn("so a larger eta than 1 raises it, most at eta = 2, not at the largest", text)
 
 
 if __name__ == "__main__":

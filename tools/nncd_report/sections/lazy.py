@@ -227,13 +227,18 @@ def section_lazy(study, figures):
     for scenario, speedups in eta_words:
         measured = {eta: r for eta, r in speedups.items() if r is not None}
         if measured:
-            grows = measured.get(max(measured), 0) > measured.get(1.0, 0)
+            # eta = 1 unmeasured: it does not reach the level, so any larger eta that does beats it.
+            ordered = [measured.get(eta, 0) for eta in sorted(set(measured) | {1.0})]
+            grows = all(b > a for a, b in zip(ordered, ordered[1:]))
+            best = max(measured, key=measured.get)
+            rises = measured[best] > measured.get(1.0, 0) and best != 1.0
             why.append(f"on `{scenario}` Eq. 1's constant decides it: to the best mean cost K-NN reaches, K-NN / "
                        "heuristic is " + ", ".join(f"{fmt(r, 3)} at eta = {fmt(eta, 3)}" for eta, r in
                                                    sorted(measured.items()))
                        + (" (eta = 1 does not reach it)" if 1.0 not in measured else "")
                        + (", so the heuristic's advantage grows with the neighbours a larger eta buys it" if grows
-                          else ", and a larger eta does not raise it"))
+                          else f", so a larger eta than 1 raises it, most at eta = {fmt(best, 3)}, not at the largest"
+                          if rises else ", and a larger eta does not raise it"))
     body.append(
         f"**Paper vs nncd (Fig. 9b).** The paper: {FIG9B['claim']} "
         f"Ours: {'; '.join(words) or DASH}. "
