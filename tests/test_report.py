@@ -392,13 +392,18 @@ class LazySection(unittest.TestCase):
         self.assertIn("at 1.28 x the best cost 4", text)
         self.assertIn("**Agrees.**", text)
         # A larger eta (lazy_sprm_star_cost_eta) reaches the same level sooner: the table and the why.
-        for n, seconds, c in ((1000, 0.05, 126.0), (2000, 0.1, 100.0)):
-            for seed in (1, 2):
-                records.append({"job": {"experiment": "lazy_sprm_star_cost_eta", "seed": seed,
-                                        "point": {"scenario": "cubicles", "connect": "rnn-heuristic", "eta": 2.0,
-                                                  "n": n}},
-                                "result": {"solved": True, "cost": c, "time_s": {"total": seconds}, "vertices": n // 3,
-                                           "edges": n * 2, "radius": 3.0, "scenario": "cubicles"}})
+        def eta_runs(eta, points, radius):
+            """lazy_sprm_star_cost_eta runs at one eta: (n, seconds, cost) per point, eta x n edges."""
+            for n, seconds, c in points:
+                for seed in (1, 2):
+                    records.append({"job": {"experiment": "lazy_sprm_star_cost_eta", "seed": seed,
+                                            "point": {"scenario": "cubicles", "connect": "rnn-heuristic", "eta": eta,
+                                                      "n": n}},
+                                    "result": {"solved": True, "cost": c, "time_s": {"total": seconds},
+                                               "vertices": n // 3, "edges": int(n * eta), "radius": radius,
+                                               "scenario": "cubicles"}})
+
+        eta_runs(2.0, ((1000, 0.05, 126.0), (2000, 0.1, 100.0)), 3.0)
         with tempfile.TemporaryDirectory() as tmp:
             text = section_lazy(Study({}, records), Figures(tmp)).markdown()
         # K-NN's best mean cost is 110 (0.8 s); eta = 2 reaches it at 0.081 s, eta = 1 at 0.267 s.
@@ -406,13 +411,7 @@ class LazySection(unittest.TestCase):
         self.assertIn("K-NN / heuristic is 3 at eta = 1, 9.9 at eta = 2", text)
         self.assertIn("grows with the neighbours a larger eta buys it", text)
         # eta = 3 slower than eta = 2 (K-NN / eta 3 below 9.9): not "grows", the best eta is named.
-        for n, seconds, c in ((1000, 0.07, 126.0), (2000, 0.14, 100.0)):
-            for seed in (1, 2):
-                records.append({"job": {"experiment": "lazy_sprm_star_cost_eta", "seed": seed,
-                                        "point": {"scenario": "cubicles", "connect": "rnn-heuristic", "eta": 3.0,
-                                                  "n": n}},
-                                "result": {"solved": True, "cost": c, "time_s": {"total": seconds}, "vertices": n // 3,
-                                           "edges": n * 3, "radius": 4.0, "scenario": "cubicles"}})
+        eta_runs(3.0, ((1000, 0.07, 126.0), (2000, 0.14, 100.0)), 4.0)
         with tempfile.TemporaryDirectory() as tmp:
             text = section_lazy(Study({}, records), Figures(tmp)).markdown()
         self.assertNotIn("grows with the neighbours a larger eta buys it", text)
