@@ -68,6 +68,20 @@ def t_nn(r):
     return t["nn"] + t["knn"] + t["rnn"] + t.get("ap", 0.0)
 
 
+def t_cd(r):
+    return r["time_s"]["cd"]
+
+
+def nn_share_of_total(r):
+    """T_NN over the planner's whole wall time, one run."""
+    return t_nn(r) / total(r) if total(r) > 0 else None
+
+
+def per_call(seconds, calls):
+    """Seconds per call of one run: seconds(r) / calls(r)."""
+    return lambda r: seconds(r) / calls(r) if calls(r) else None
+
+
 def chi(r):
     return r["chi"]
 

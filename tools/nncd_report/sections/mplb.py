@@ -7,7 +7,7 @@ import numpy as np
 from ..formatting import DASH, fmt, fmt_int, fmt_stat, paper_table, parse_count, solved_cell, table
 from ..paper import PAPER
 from ..plots import breakdown_plot, chi_plot
-from ..runs import cd_share, chi, count, mean_vertices, nn_share, t_nn, total
+from ..runs import cd_share, chi, count, mean_vertices, nn_share, nn_share_of_total, per_call, t_cd, t_nn
 from ..stats import agree_sign, trend, verdict
 from .common import counts_row, failure_note, finish
 
@@ -24,15 +24,6 @@ CHECKER_WORDS = {"fcl": "FCL over the grid's triangle meshes (the paper's kind o
 
 def checker_of(p):
     return p.point.get("checker", DEFAULT_CHECKER)
-
-
-def per_call(seconds, calls):
-    """Mean seconds per call over a point's runs."""
-    return lambda r: seconds(r) / calls(r) if calls(r) else None
-
-
-def t_cd(r):
-    return r["time_s"]["cd"]
 
 
 def break_even(p):
@@ -97,8 +88,7 @@ def section_mplb(study, figures):
         for c in checkers:
             if not ok[c]:
                 continue
-            share_tr = trend(ok[c], lambda p, r: r["vertices"],
-                             lambda r: t_nn(r) / total(r) if total(r) > 0 else None)
+            share_tr = trend(ok[c], lambda p, r: r["vertices"], nn_share_of_total)
             lasts[c] = ok[c][-1]
             agree[c] = None if share_tr.pairs < 3 else share_tr.sign == FIG1["nn_share_trend"] and \
                 nn_share(lasts[c]) > cd_share(lasts[c])

@@ -16,7 +16,7 @@ import numpy as np
 from ..formatting import DASH, fmt, fmt_seconds, fmt_stat, table
 from ..paper import PAPER
 from ..plots import chi_plot
-from ..runs import chi, count, str_sort, t_nn
+from ..runs import chi, count, nn_share_of_total, per_call, str_sort, t_cd, t_nn
 from ..stats import by_point, peak, trend, trend_word, verdict
 from .common import Section, scenario_note
 from .hypercube import peak_words
@@ -40,10 +40,6 @@ def peak_judge(pts, x):
 
 
 peak_judge.claim = lambda x: f"chi first rises with {x}, then converges (its peak inside the range of {x})"
-
-def nn_share_of_total(r):
-    return t_nn(r) / r["time_s"]["total"] if r["time_s"]["total"] > 0 else None
-
 
 def share_judge(sign):
     """Fig. 5: NN's share of the run has the paper's trend and, read literally ("most of the time"), is
@@ -93,10 +89,6 @@ def within(v):
 def nn_calls(r):
     c = r["counts"]
     return c["nn"] + c["knn"] + c["rnn"] + c.get("ap", 0)
-
-
-def per_call(seconds, calls):
-    return lambda r: seconds(r) / calls(r) if calls(r) else None
 
 
 def geo_median(ratios):
@@ -177,8 +169,7 @@ def pair_section(study, figures, ompl_exp, nncd_exp, figure, x, xlabel, group, w
             continue
         r_cd = ratio(p.mean(count("cd")), q.mean(count("cd")))
         r_nn = ratio(p.mean(nn_calls), q.mean(nn_calls))
-        c_cd = ratio(p.mean(per_call(lambda r: r["time_s"]["cd"], count("cd"))),
-                     q.mean(per_call(lambda r: r["time_s"]["cd"], count("cd"))))
+        c_cd = ratio(p.mean(per_call(t_cd, count("cd"))), q.mean(per_call(t_cd, count("cd"))))
         c_nn = ratio(p.mean(per_call(t_nn, nn_calls)), q.mean(per_call(t_nn, nn_calls)))
         r_chi = ratio(p.mean(chi), q.mean(chi))
         work += [r_cd, r_nn]
