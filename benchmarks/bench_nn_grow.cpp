@@ -20,6 +20,7 @@
 
 #include "nn_backends.hpp"
 #include "nn_data.hpp"
+#include "nncd/nn/auto_index.hpp"
 #include "nncd/nn/factory.hpp"
 #include "nncd/space/spec.hpp"
 #include "nncd/volume/radius.hpp"
@@ -90,10 +91,12 @@ void run_grow(benchmark::State& state, const std::string& backend, const std::st
 // (nncd's by their capabilities; the peers, OMPL's GNAT and nanoflann's
 // dynamic index, all do), not the all-pairs baselines.
 bool grows(const std::string& backend, const std::string& spec) {
-  // auto's scan bounds states first only where a space has an SO(3) atom.
+  // auto_scan, where auto's scan is not the plain one: it bounds states
+  // first, or compares bounded distances (an SO(3) atom).
   if (backend == kAutoScan) {
     const std::vector<Atom> atoms = parse_space_spec(spec).atoms();
-    return std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
+    return scan_bounds_first(atoms) ||
+           std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
   }
   if (!rnn_baseline_of(backend).empty()) return false;
   if (const NnBackendEntry* entry = nn_backends().find(backend))

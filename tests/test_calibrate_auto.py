@@ -3,7 +3,8 @@
 
 - rows whose times are made from chosen prices (a distance's time per
   space; a node visit costing plane node cost distances, or box node cost
-  / (state size + 6); the bounded scan's pass bound_cost per state): the tool
+  / (state size + 6); the bounded scan's pass bound_cost per state in products with SO(3),
+  l2_bound_cost in R^d): the tool
   recovers each price, per kind, as the median over its rows;
 - rows below --min-n are left out, a row without linear's counters is
   reported as skipped;
@@ -21,7 +22,7 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TOOL = os.path.join(ROOT, "tools", "calibrate_auto.py")
-PLANE, BOX, BOUND = 9.5, 45.0, 0.3
+PLANE, BOX, BOUND, L2_BOUND = 9.5, 45.0, 0.3, 0.45
 # space: (state size, ns per distance, kd dist_evals and nodes per step)
 SPACES = {"R3": (3, 2.5, 40, 20), "R9": (9, 3.5, 600, 200), "SE3": (7, 20.0, 60, 30),
           "SE3^2": (14, 40.0, 150, 60), "SO3": (4, 15.0, 50, 25)}
@@ -34,11 +35,11 @@ def rows(spec, n, skew=1.0):
     steps = {
         "linear": (dist_ns * lin_evals, lin_evals, 0.0),
         "kd_tree": (dist_ns * (kd_evals + node * kd_nodes) * skew, kd_evals, kd_nodes),
-        "auto_scan": (dist_ns * (5.0 + BOUND * lin_evals), 5.0, 0.0),
+        "auto_scan": (dist_ns * (5.0 + (BOUND if "SE3" in spec else L2_BOUND) * lin_evals), 5.0, 0.0),
     }
     out = []
     for backend, (ns_per_step, evals, nodes) in steps.items():
-        if backend == "auto_scan" and not spec.startswith("SE3"):
+        if backend == "auto_scan" and not (spec.startswith("SE3") or spec.startswith("R")):
             continue
         for rep in range(3):
             name = f"NN_Grow/{backend}/{spec}/n:{n}"
@@ -81,7 +82,8 @@ def main():
         check(len(option) == 1, f"no options line: {res.stdout}")
         if option:
             values = {k: float(v) for k, v in (part.split("=") for part in option[0].split() if "=" in part)}
-            for name, want in (("plane_node_cost", PLANE), ("box_node_cost", BOX), ("bound_cost", BOUND)):
+            for name, want in (("plane_node_cost", PLANE), ("box_node_cost", BOX), ("bound_cost", BOUND),
+                               ("l2_bound_cost", L2_BOUND)):
                 got = values.get(name, float("nan"))
                 check(abs(got - want) < 0.01 * want, f"{name}: {got}, expected {want}")
 

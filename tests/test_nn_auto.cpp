@@ -95,11 +95,12 @@ TEST_P(AutoOracle, ScanBoundsAreLowerBounds) {
         const double d = space.distance(q, data.data() + order[j] * size);
         ASSERT_FALSE(bounds.skips(lower[j], d)) << "state " << order[j] << ": bound " << lower[j] << ", distance " << d;
         EXPECT_GE(lower[j], 0.0);
+        const double bound = bounds.bound_of(lower[j]);
         if (euclidean) {
-          EXPECT_NEAR(lower[j], d, 1e-12 * (1.0 + d)) << "state " << order[j];
+          EXPECT_NEAR(bound, d, 1e-12 * (1.0 + d)) << "state " << order[j];
         }
         // SO(3)'s chord is at least 2 sin(pi / 4) / (pi / 2) = 0.90 of its angle.
-        EXPECT_GE(lower[j], 0.9 * d - 1e-7) << "state " << order[j];
+        EXPECT_GE(bound, 0.9 * d - 1e-7) << "state " << order[j];
       }
     }
   });
@@ -172,7 +173,9 @@ TEST(AutoIndex, DecidesOnTheData) {
   EXPECT_EQ(flat.next_trial, 0u);
   EXPECT_EQ(full.structure, "linear");
   EXPECT_GT(full.next_trial, 3000u);  // every trial lost
-  EXPECT_LT(flat.stats.dist_evals * 5, full.stats.dist_evals);
+  // The tree on the flat states computes under a fifth of the distances of
+  // a plain scan (two queries a step over the states so far).
+  EXPECT_LT(flat.stats.dist_evals * 5, std::uint64_t(3000) * 2999);
   // The same run, the same choice and the same work (counted, not timed).
   const Grown again = grow(space, uniform_states(space, 3000, 1, 16), defaults, 0.3);
   EXPECT_EQ(again.structure, full.structure);
@@ -265,38 +268,42 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
 // indexed states; on either structure its pairs are the scan's.
 TEST(AutoIndex, SelfJoinOnTrialDecidesFirst) {
   const RealVector space(3);
-  const StateStore store = sampled_store(space, 400, 8);
-  std::vector<Id> all(400);
-  for (Id id = 0; id < 400; ++id) all[id] = id;
+  const std::size_t n = 2000;
+  const double r = 0.06;
+  const StateStore store = sampled_store(space, n, 8);
+  std::vector<Id> all(n);
+  for (Id id = 0; id < n; ++id) all[id] = id;
   LinearIndex<RealVector> linear(space, store);
   linear.build(all);
   std::vector<NeighborPair> expected, pairs;
-  linear.all_pairs_within(0.15, expected);
+  linear.all_pairs_within(r, expected);
   ASSERT_FALSE(expected.empty());
   for (double node_cost : {0.0, 1e6}) {
     AutoIndex<RealVector> index(space, store, options_of(node_cost, 100, 8));
     index.build(all);
     ASSERT_TRUE(index.on_trial());
-    index.all_pairs_within(0.15, pairs);
+    index.all_pairs_within(r, pairs);
     EXPECT_FALSE(index.on_trial());
     EXPECT_EQ(index.structure(), node_cost == 0.0 ? "kd_tree" : "linear");
     EXPECT_EQ(pairs, expected);
   }
-  // With the default costs the tree wins in R^3 at 400 states.
+  // With the default costs the tree wins in R^3 at 2000 states and a small
+  // radius (at 400 states, its vector scan does).
   AutoIndex<RealVector> index(space, store);
   index.build(all);
-  index.all_pairs_within(0.15, pairs);
+  index.all_pairs_within(r, pairs);
   EXPECT_EQ(index.structure(), "kd_tree");
   EXPECT_EQ(pairs, expected);
 }
 
-// A product space scans with lower bounds from kPrefilterSize states on:
-// only the distances it computes are counted.
-TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
-  const SE3 space = make_se3();
-  const std::size_t n = AutoIndex<SE3>::kPrefilterSize + 10;
+// A space whose scan bounds states first (a product with SO(3), R^d under
+// L2) does so from kPrefilterSize states on: only the distances it computes
+// are counted.
+template <class S>
+void expect_scan_computes_only_the_distances_it_needs(const S& space) {
+  const std::size_t n = AutoIndex<S>::kPrefilterSize + 10;
   const StateStore store = sampled_store(space, n, 9);
-  AutoIndex<SE3> index(space, store, options_of(0.0, 1 << 30, 1));
+  AutoIndex<S> index(space, store, options_of(0.0, 1 << 30, 1));
   for (Id id = 0; id < n; ++id) index.insert(id);
   std::vector<Neighbor> all;
   index.within(store[0], 2.0 * space.extent(), all);
@@ -318,11 +325,18 @@ TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
   const double r = 0.3 * space.extent();
   index.reset_stats();
   index.all_pairs_within(r, pairs);
-  LinearIndex<SE3> linear(space, store);
+  LinearIndex<S> linear(space, store);
   for (Id id = 0; id < n; ++id) linear.insert(id);
   linear.all_pairs_within(r, plain);
   EXPECT_EQ(pairs, plain);
   EXPECT_LT(index.stats().dist_evals, every_pair / 2);
+}
+
+TEST(AutoIndex, ProductScanComputesOnlyTheDistancesItNeeds) {
+  expect_scan_computes_only_the_distances_it_needs(make_se3());
+}
+TEST(AutoIndex, EuclideanScanComputesOnlyTheDistancesItNeeds) {
+  expect_scan_computes_only_the_distances_it_needs(RealVector(6));
 }
 
 }  // namespace

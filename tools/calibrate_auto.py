@@ -6,8 +6,8 @@ states tries a kd-tree: the tree stays if its counted work on the next
 queries, dist_evals + nodes_visited * node_cost (node_cost = plane_node_cost
 for split-plane bounds, box_node_cost / (state size + 6) for tight boxes), is below
 what the scan would have counted, n states per query (bound_cost * n where
-the scan bounds states first: products with an SO(3) atom). Its three
-prices are in distance evaluations, so they do not depend on how fast the
+the scan bounds states first: products with an SO(3) atom; l2_bound_cost * n
+in R^d). Its four prices are in distance evaluations, so they do not depend on how fast the
 machine is, only on how its costs relate. This tool reads a Google Benchmark
 JSON of the NN_Grow family (RRT*'s pattern from an empty index: nearest,
 R-NN, insert) with the linear, kd_tree and auto_scan (auto held to its scan)
@@ -21,7 +21,8 @@ rows and their counters, and prices each row:
 
 then takes the median of each over the rows of its kind: plane_node_cost
 over spaces without SO(3) (split-plane bounds), box_node_cost over spaces
-with it (tight boxes), bound_cost over products with SO(3). Rows below
+with it (tight boxes), bound_cost over products with SO(3), l2_bound_cost
+over R^d (a distance there is cheap itself, so its pass costs more of one). Rows below
 --min-n states are left out (a growth that small is mostly the first,
 nearly empty steps); the default, 300, keeps the sizes auto's trials are
 made at (150-600 states).
@@ -32,7 +33,7 @@ made at (150-600 states).
   tools/calibrate_auto.py grow.json
 
 Prints the per-row prices and the options (`--nn-option plane_node_cost=...
---nn-option box_node_cost=... --nn-option bound_cost=...`); exits 1 when no
+--nn-option box_node_cost=... --nn-option bound_cost=... --nn-option l2_bound_cost=...`); exits 1 when no
 row can be priced.
 """
 import argparse
@@ -66,8 +67,9 @@ def has_so3(spec):
 
 
 def bounds_first(spec):
-    """Whether auto's scan bounds states first: a product with an SO(3) atom."""
-    return has_so3(spec) and ("SE3" in spec or "x" in spec or "^" in spec)
+    """Whether auto's scan bounds states first (scan_bounds_first() in
+    nn/auto_index.hpp): a product with an SO(3) atom, or R^d alone."""
+    return (has_so3(spec) and ("SE3" in spec or "x" in spec or "^" in spec)) or re.fullmatch(r"R\d+", spec) is not None
 
 
 def growth_rows(bench):
@@ -122,7 +124,7 @@ def main(argv=None):
     rows = growth_rows(bench)
     if not rows:
         raise SystemExit(f"calibrate_auto: {args.bench_json}: no NN_Grow/linear, kd_tree or auto_scan rows")
-    plane, box, bound = [], [], []
+    plane, box, bound, l2_bound = [], [], [], []
     print(f"{'space':10s} {'n':>6s} {'ns/dist':>8s} {'node cost':>10s} {'bound cost':>10s}")
     for spec, n in sorted(rows, key=lambda k: (k[0], k[1])):
         if n < args.min_n:
@@ -132,16 +134,17 @@ def main(argv=None):
             print(f"{spec:10s} {n:6d}  skipped (needs the linear row and its dist_evals counter)")
             continue
         (box if has_so3(spec) else plane).extend([node] if node is not None else [])
-        bound.extend([bnd] if bnd is not None else [])
+        (bound if has_so3(spec) else l2_bound).extend([bnd] if bnd is not None else [])
         show = lambda v: f"{v:10.3g}" if v is not None else f"{'-':>10s}"
         print(f"{spec:10s} {n:6d} {dist_ns:8.2f} {show(node)} {show(bnd)}")
     fitted = {name: statistics.median(v) for name, v in
-              (("plane_node_cost", plane), ("box_node_cost", box), ("bound_cost", bound)) if v}
+              (("plane_node_cost", plane), ("box_node_cost", box), ("bound_cost", bound),
+               ("l2_bound_cost", l2_bound)) if v}
     if not fitted:
         print("calibrate_auto: no row could be priced", file=sys.stderr)
         return 1
     print()
-    for name in ("plane_node_cost", "box_node_cost", "bound_cost"):
+    for name in ("plane_node_cost", "box_node_cost", "bound_cost", "l2_bound_cost"):
         if name not in fitted:
             print(f"{name}: no rows of its kind; keep the default")
     print(" ".join(f"--nn-option {k}={v:.3g}" for k, v in fitted.items()))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <stdexcept>
 
@@ -18,32 +19,70 @@ using Columns = const std::vector<double>*;  // an atom's first column; the othe
 // picks.
 #define NNCD_SCAN_KERNEL __attribute__((target_clones("avx2", "default")))
 
-// A Euclidean block, L2 or L1: inlined into each kernel below, and so
-// compiled for its target.
-template <bool kL1>
+// A Euclidean block's distance (L2 or L1), or its squared L2 distance (a
+// lone L2 atom's key, weight^2 times the sum: no square root): inlined into
+// each kernel below, and so compiled for its target.
+enum class Reduce { kL2, kL1, kSquaredL2 };
+
+template <Reduce kReduce>
 [[gnu::always_inline]] inline void euclidean(Columns cols, int dim, std::size_t start, const double* q, double weight,
                                              std::size_t n, bool first, double* __restrict out) {
-  double sums[ScanBounds::kChunk];
-  for (std::size_t j = 0; j < n; ++j) sums[j] = 0.0;
-  for (int c = 0; c < dim; ++c) {
-    const double* __restrict col = cols[c].data() + start;
-    const double qc = q[c];
-    for (std::size_t j = 0; j < n; ++j) {
-      const double diff = col[j] - qc;
-      sums[j] += kL1 ? std::abs(diff) : diff * diff;
+  constexpr bool kL1 = kReduce == Reduce::kL1;
+  const auto store = [&](std::size_t j, double sum) {
+    if constexpr (kReduce == Reduce::kSquaredL2)
+      out[j] = weight * weight * sum;
+    else
+      out[j] = (first ? 0.0 : out[j]) + weight * (kL1 ? sum : std::sqrt(sum));
+  };
+  // A block of states at a time, its sums in vectors of four
+  // held in registers across the coordinates (left to itself, GCC
+  // vectorises across the coordinates instead, with a gather per state);
+  // each sum in coordinate order, as the space's distance takes it.
+  // (Vector values stay local: passing one to a function, a lambda
+  // included, would change the baseline build's ABI.)
+  using Vec = double __attribute__((vector_size(32)));
+  constexpr std::size_t kBlock = 16;  // four vectors: four sums in flight, not one add's latency at a time
+  std::size_t j = 0;
+  for (; j + kBlock <= n; j += kBlock) {
+    Vec sum[4] = {};
+    for (int c = 0; c < dim; ++c) {
+      const double* col = cols[c].data() + start + j;
+      for (int v = 0; v < 4; ++v) {
+        Vec x;
+        std::memcpy(&x, col + 4 * v, sizeof x);
+        x -= q[c];
+        if constexpr (kL1)
+          sum[v] += x < 0.0 ? -x : x;
+        else
+          sum[v] += x * x;
+      }
     }
+    for (int v = 0; v < 4; ++v)
+      for (int k = 0; k < 4; ++k) store(j + 4 * v + k, sum[v][k]);
   }
-  for (std::size_t j = 0; j < n; ++j) out[j] = (first ? 0.0 : out[j]) + weight * (kL1 ? sums[j] : std::sqrt(sums[j]));
+  for (; j < n; ++j) {
+    double sum = 0.0;
+    for (int c = 0; c < dim; ++c) {
+      const double diff = cols[c][start + j] - q[c];
+      sum += kL1 ? std::abs(diff) : diff * diff;
+    }
+    store(j, sum);
+  }
 }
 
 NNCD_SCAN_KERNEL void euclidean_l2(Columns cols, int dim, std::size_t start, const double* q, double weight,
                                    std::size_t n, bool first, double* __restrict out) {
-  euclidean<false>(cols, dim, start, q, weight, n, first, out);
+  euclidean<Reduce::kL2>(cols, dim, start, q, weight, n, first, out);
+}
+
+NNCD_SCAN_KERNEL void euclidean_l2_squared(Columns cols, int dim, std::size_t start, const double* q, double weight,
+                                           std::size_t n, double* __restrict out) {
+  euclidean<Reduce::kSquaredL2>(cols, dim, start, q, weight, n, true, out);
 }
 
 NNCD_SCAN_KERNEL void euclidean_l1(Columns cols, int dim, std::size_t start, const double* q, double weight,
                                    std::size_t n, bool first, double* __restrict out) {
-  euclidean<true>(cols, dim, start, q, weight, n, first, out);
+  euclidean<Reduce::kL1>(cols, dim, start, q, weight, n, first, out);
 }
 
 NNCD_SCAN_KERNEL void so2(Columns cols, std::size_t start, const double* q, double weight, std::size_t n, bool first,
@@ -77,7 +116,8 @@ NNCD_SCAN_KERNEL void so3_chord(Columns cols, std::size_t start, const double* q
 
 }  // namespace scan_kernels
 
-ScanBounds::ScanBounds(std::vector<Atom> atoms) : atoms_(std::move(atoms)) {
+ScanBounds::ScanBounds(std::vector<Atom> atoms)
+    : atoms_(std::move(atoms)), squared_(atoms_.size() == 1 && atoms_[0].kind == AtomKind::kEuclideanL2) {
   columns_.resize(static_cast<std::size_t>(state_size_of(atoms_)));
   for (const Atom& atom : atoms_)
     // acos and the chord agree to ~1e-8 only: near theta = 0 a rounding of
@@ -105,6 +145,11 @@ void ScanBounds::clear() {
 }
 
 void ScanBounds::chunk_bounds(const double* q, std::size_t start, std::size_t n, double* out) const {
+  if (squared_) {
+    const Atom& atom = atoms_[0];
+    return scan_kernels::euclidean_l2_squared(columns_.data() + atom.offset, atom.dim, start, q + atom.offset,
+                                              atom.weight, n, out);
+  }
   bool first = true;
   for (const Atom& atom : atoms_) {
     const scan_kernels::Columns cols = columns_.data() + atom.offset;

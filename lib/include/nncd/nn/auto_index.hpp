@@ -18,7 +18,8 @@
 //    that is counted, not timed (so the same run makes the same choice on
 //    any machine and load): the tree's as it did it, dist_evals + node_cost
 //    nodes_visited; the scan's as it would have done it, n states (bound_cost
-//    n + the answers where the scan bounds states first, see below).
+//    n, or l2_bound_cost n in R^d, + the answers where the scan bounds
+//    states first, see below).
 //  * If the tree's total is lower it stays, for good (a tree shrunk by
 //    removals is still a tree). Otherwise auto drops it, scans on, and tries
 //    again at twice the size: the trial builds then cost O(log n) per state.
@@ -28,7 +29,7 @@
 //    wins (NN_Grow R9-R16 at n = 1000 lost 11-13% with full trials at every
 //    doubling).
 //
-// node_cost and bound_cost are options of the registry entry; their
+// node_cost and the bound costs are options of the registry entry; their
 // defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
 // family on the development machine, and the same tool fits them on any
 // other. A node visit's cost (with the tree's upkeep on inserts, which the
@@ -65,9 +66,12 @@
 // (scan_bounds.hpp), and computes the bounded distance only for the states
 // whose bound does not already put them past the bound: a square root, a
 // division (the part's share of the bound) and a quaternion product saved
-// for most states (NN_Grow: SE(3) 1.7x at n = 1000, SE(3)^6 2.8x). Other
-// spaces scan with plain distances: there the distance is as cheap as its
-// bound (SE(2)^8 within r_n at n = 10^4 went 0.8x with the bounds).
+// for most states (NN_Grow: SE(3) 1.7x at n = 1000, SE(3)^6 2.8x). R^d
+// under L2 scans the same way, its pass giving squared distances: no square
+// root, and four states a vector instruction, for every state the bound
+// rules out. Other spaces scan with plain distances: there the distance is
+// as cheap as its bound (SE(2)^8 within r_n at n = 10^4 went 0.8x with the
+// bounds).
 //
 // Exact: each answer is the active structure's, which is the oracle's, or
 // the oracle's by the same comparisons (a state is skipped only when it is
@@ -91,6 +95,15 @@
 
 namespace nncd {
 
+/// Whether auto's scan bounds every state first, a chunk at a time
+/// (scan_bounds.hpp): in a product with an SO(3) atom, and in R^d under L2.
+inline bool scan_bounds_first(const std::vector<Atom>& atoms) {
+  const bool rotation3 =
+      std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
+  const bool lone_l2 = atoms.size() == 1 && atoms[0].kind == AtomKind::kEuclideanL2;
+  return (rotation3 && atoms.size() >= 2) || lone_l2;
+}
+
 struct AutoOptions {
   int min_tree_size = 150;  // the size of the first trial tree
   int probe_queries = 32;   // the queries a trial tree answers before auto decides
@@ -99,8 +112,12 @@ struct AutoOptions {
   // box_node_cost / (state size + kDistanceSteps) of them (the header).
   double plane_node_cost = 8.7;
   double box_node_cost = 5.9;
-  double bound_cost = 0.26;  // a state of the scan's bounding pass, in distance evaluations
-  KdTreeOptions tree;        // the kd-tree's own options
+  // A state of the scan's bounding pass, in distance evaluations: in a
+  // product with an SO(3) atom; in R^d (squared distances, against a
+  // distance that is cheap itself).
+  double bound_cost = 0.26;
+  double l2_bound_cost = 0.36;
+  KdTreeOptions tree;  // the kd-tree's own options
 };
 
 template <BoxBoundedSpace S>
@@ -110,8 +127,9 @@ class AutoIndex final : public NearestNeighbors {
       : NearestNeighbors(store),
         space_(std::move(space)),
         options_(options),
-        bounded_scan_(has_rotation3(space_)),
-        prefilters_(bounded_scan_ && space_.atoms().size() >= 2),
+        bounded_scan_(has_rotation3(space_) || scan_bounds_first(space_.atoms())),
+        prefilters_(scan_bounds_first(space_.atoms())),
+        bound_cost_(has_rotation3(space_) ? options.bound_cost : options.l2_bound_cost),
         node_cost_(KdTree<S>::uses_tight_boxes(options.tree, space_.atoms())
                        ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
                        : options.plane_node_cost),
@@ -226,7 +244,7 @@ class AutoIndex final : public NearestNeighbors {
   // bound and the distances of (at least) the states it reports.
   double scan_price(std::size_t reported) const {
     const double n = double(linear_.size());
-    return prefilters_now() ? options_.bound_cost * n + double(reported) : n;
+    return prefilters_now() ? bound_cost_ * n + double(reported) : n;
   }
   double tree_price(const NnStats& work) const {
     return double(work.dist_evals) + node_cost_ * double(work.nodes_visited);
@@ -311,16 +329,25 @@ class AutoIndex final : public NearestNeighbors {
     const bool prefilter = prefilters_now();
     double lower[ScanBounds::kChunk];
     std::size_t evaluated = 0;
+    // The bound changes only in visit(): its key limit is taken anew there.
+    double b = bound();
+    double limit = prefilter ? bounds_.limit(b) : 0.0;
+    const auto evaluate = [&](std::size_t slot) {
+      ++evaluated;
+      const Id id = ids[slot];
+      visit(id, space_.distance_within(q, store()[id], b), b);
+      b = bound();
+      if (prefilter) limit = bounds_.limit(b);
+    };
     for (std::size_t start = first; start < ids.size(); start += ScanBounds::kChunk) {
       const std::size_t n = std::min(ScanBounds::kChunk, ids.size() - start);
-      if (prefilter) bounds_.chunk_bounds(q, start, n, lower);
-      for (std::size_t j = 0; j < n; ++j) {
-        const double b = bound();
-        if (prefilter && bounds_.skips(lower[j], b)) continue;
-        ++evaluated;
-        const Id id = ids[start + j];
-        visit(id, space_.distance_within(q, store()[id], b), b);
+      if (!prefilter) {
+        for (std::size_t j = 0; j < n; ++j) evaluate(start + j);
+        continue;
       }
+      bounds_.chunk_bounds(q, start, n, lower);
+      for (std::size_t j = 0; j < n; ++j)
+        if (lower[j] <= limit) evaluate(start + j);
     }
     return evaluated;
   }
@@ -367,9 +394,10 @@ class AutoIndex final : public NearestNeighbors {
   // one, so only the pairs the bounds leave within r get their exact
   // distance. The same pairs, in the same order, as the plain self-join
   // (distance_within is the distance up to its bound). Only where the scans
-  // prefilter: on Euclidean and SO(2) products the plain join is as fast
-  // (R^9-R^32 0.96-1.16x) or faster (SE(2)^8 0.87x), since their bound is
-  // the distance itself.
+  // prefilter: on SE(2) and SO(2) products the plain join is faster
+  // (SE(2)^8 0.87x), since their bound is the distance itself; in R^d the
+  // squared bounds, with no root, pay (NN_AllPairs R^6-R^12 at 10^4 states,
+  // docs/PERFORMANCE.md).
   void scan_all_pairs(double r, std::vector<NeighborPair>& out) const {
     out.clear();
     const std::span<const Id> ids = linear_.ids();
@@ -386,8 +414,9 @@ class AutoIndex final : public NearestNeighbors {
 
   S space_;
   AutoOptions options_;
-  bool bounded_scan_;  // the space has an SO(3) atom
-  bool prefilters_;    // ... and another atom
+  bool bounded_scan_;  // the space has an SO(3) atom, or its scan bounds states first
+  bool prefilters_;    // scan_bounds_first()
+  double bound_cost_;  // a state of the bounding pass, in distance evaluations
   double node_cost_;   // the trial tree's node visit, in distance evaluations
   // The trial's state changes as queries are answered, and queries are
   // const (one thread per index, as for every index's stats).

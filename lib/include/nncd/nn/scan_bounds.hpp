@@ -11,7 +11,10 @@
 //   - SO(2): its distance;
 //   - SO(3): the chord sqrt(2 (1 - |q1.q2|)) = 2 sin(theta / 2) <= theta,
 //     no acos;
-// weighted and summed as the space sums its atoms (atom.hpp). The scan then
+// weighted and summed as the space sums its atoms (atom.hpp); in a space of
+// one L2 atom (R^d), the squared distance instead, so that the pass takes no
+// square root (its keys are then in squared units: skips() compares them
+// with the squared bound). The scan then
 // computes the exact distance only for states whose bound does not already
 // put them past the best so far or the radius (skips()), and in the same
 // order as before, so its answers are the plain scan's, ties included.
@@ -19,6 +22,7 @@
 // The kernels are compiled for baseline x86-64 and for AVX2, picked at run
 // time (GCC's target_clones), since Debian builds for the baseline.
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -43,19 +47,30 @@ class ScanBounds {
   /// stay in L1 (and on the stack).
   static constexpr std::size_t kChunk = 64;
 
-  /// out[j] <= distance(q, state start + j) for j < n <= kChunk, up to
-  /// rounding: compare with skips(), never directly.
+  /// out[j], the key of a lower bound of distance(q, state start + j), for
+  /// j < n <= kChunk: the bound itself, or its square where squared().
+  /// Up to rounding: compare with skips(), never directly.
   void chunk_bounds(const double* q, std::size_t start, std::size_t n, double* out) const;
-  /// The bounds of every state, out[j] for state j.
+  /// The keys of every state, out[j] for state j.
   void lower_bounds(const double* q, double* out) const;
+  /// Whether keys are squared bounds (a space of one L2 atom).
+  bool squared() const { return squared_; }
+  /// The lower bound a key stands for.
+  double bound_of(double key) const { return squared_ ? std::sqrt(key) : key; }
 
-  /// Whether a state of lower bound `lower` is surely farther than `bound`:
-  /// with a margin for the different rounding of the bound and of the
-  /// distance (relative, and absolute for SO(3)'s chord near 0).
-  bool skips(double lower, double bound) const { return lower > bound * (1.0 + 1e-9) + absolute_slack_; }
+  /// Whether a state of key `lower` is surely farther than `bound`: with a
+  /// margin for the different rounding of the bound and of the distance
+  /// (relative, and absolute for SO(3)'s chord near 0).
+  bool skips(double lower, double bound) const { return lower > limit(bound); }
+  /// The key above which skips(key, bound) holds: a scan whose bound is
+  /// unchanged compares keys with it alone.
+  double limit(double bound) const {
+    return (squared_ ? bound * bound * (1.0 + 2e-9) : bound * (1.0 + 1e-9)) + absolute_slack_;
+  }
 
  private:
   std::vector<Atom> atoms_;
+  bool squared_ = false;
   std::size_t size_ = 0;
   std::vector<std::vector<double>> columns_;  // [coordinate][state]
   double absolute_slack_ = 1e-300;

@@ -15,6 +15,7 @@ std::unique_ptr<NearestNeighbors> make(const S& space, const StateStore& store, 
   options.plane_node_cost = o.real("plane_node_cost");
   options.box_node_cost = o.real("box_node_cost");
   options.bound_cost = o.real("bound_cost");
+  options.l2_bound_cost = o.real("l2_bound_cost");
   options.tree.leaf_size = static_cast<int>(o.integer("leaf_size"));
   return std::make_unique<AutoIndex<S>>(space, store, options);
 }
@@ -50,6 +51,10 @@ NnBackendEntry auto_backend() {
                     "a state of the scan's bounding pass (products with SO(3)), in distance evaluations "
                     "(tools/calibrate_auto.py)",
                     defaults.bound_cost),
+        real_option("l2_bound_cost",
+                    "a state of the scan's bounding pass in R^d (squared distances), in distance evaluations "
+                    "(tools/calibrate_auto.py)",
+                    defaults.l2_bound_cost),
         int_option("leaf_size", "most states in a kd-tree leaf", 1, 1 << 20, defaults.tree.leaf_size)}},
       NNCD_INDEX_MAKERS(make)};
 }
