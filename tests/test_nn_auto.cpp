@@ -96,6 +96,10 @@ TEST_P(AutoOracle, ScanBoundsAreLowerBounds) {
         ASSERT_FALSE(bounds.skips(lower[j], d)) << "state " << order[j] << ": bound " << lower[j] << ", distance " << d;
         EXPECT_GE(lower[j], 0.0);
         const double bound = bounds.bound_of(lower[j]);
+        // auto's R^d scan takes the key's root as the distance itself.
+        if constexpr (is_euclidean_l2<std::decay_t<decltype(space)>>) {
+          ASSERT_EQ(std::sqrt(lower[j]), d) << "state " << order[j];
+        }
         if (euclidean) {
           EXPECT_NEAR(bound, d, 1e-12 * (1.0 + d)) << "state " << order[j];
         }

@@ -92,8 +92,14 @@
 #include "nncd/nn/kd_tree.hpp"
 #include "nncd/nn/linear.hpp"
 #include "nncd/nn/scan_bounds.hpp"
+#include "nncd/space/euclidean.hpp"
 
 namespace nncd {
+
+template <class S>
+inline constexpr bool is_euclidean_l2 = false;
+template <int D>
+inline constexpr bool is_euclidean_l2<Euclidean<D, Norm::kL2>> = true;
 
 /// Whether auto's scan bounds every state first, a chunk at a time
 /// (scan_bounds.hpp): in a product with an SO(3) atom, and in R^d under L2.
@@ -138,6 +144,9 @@ class AutoIndex final : public NearestNeighbors {
         bounds_(space_.atoms()) {
     if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
   }
+
+  /// Whether the scan's key is the squared distance itself (R^d under L2).
+  static constexpr bool kKeyIsDistance = is_euclidean_l2<S>;
 
   std::string name() const override { return "auto"; }
   /// The structure auto has settled on: the scan until a trial tree wins
@@ -339,6 +348,15 @@ class AutoIndex final : public NearestNeighbors {
       b = bound();
       if (prefilter) limit = bounds_.limit(b);
     };
+    // In R^d the key is the distance's own sum of squares, term for term
+    // (scan_bounds.cpp; tests/test_nn_auto.cpp checks it bit for bit): its
+    // root is the distance, and the store is not read at all.
+    const auto evaluate_key = [&](std::size_t slot, double key) {
+      ++evaluated;
+      visit(ids[slot], std::sqrt(key), b);
+      b = bound();
+      limit = bounds_.limit(b);
+    };
     for (std::size_t start = first; start < ids.size(); start += ScanBounds::kChunk) {
       const std::size_t n = std::min(ScanBounds::kChunk, ids.size() - start);
       if (!prefilter) {
@@ -346,10 +364,25 @@ class AutoIndex final : public NearestNeighbors {
         continue;
       }
       bounds_.chunk_bounds(q, start, n, lower);
+      if constexpr (kKeyIsDistance) {
+        for (std::size_t j = 0; j < n; ++j)
+          if (lower[j] <= limit) evaluate_key(start + j, lower[j]);
+        continue;
+      }
+      // The kept states' rows are fetched together first: in a store past
+      // the caches each would be a miss of its own, one at a time
+      // (NN_Within R^32 at 10^5 states, 10% kept: 1.8x slower unfetched).
+      for (std::size_t j = 0; j < n; ++j)
+        if (lower[j] <= limit) prefetch_row(store()[ids[start + j]]);
       for (std::size_t j = 0; j < n; ++j)
         if (lower[j] <= limit) evaluate(start + j);
     }
     return evaluated;
+  }
+
+  void prefetch_row(const double* row) const {
+    const std::size_t bytes = std::size_t(space_.state_size()) * sizeof(double);
+    for (std::size_t at = 0; at < bytes; at += 64) __builtin_prefetch(reinterpret_cast<const char*>(row) + at);
   }
 
   std::optional<Neighbor> scan_nearest(const double* q) const {
