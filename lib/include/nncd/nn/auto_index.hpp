@@ -429,8 +429,8 @@ class AutoIndex final : public NearestNeighbors {
   // (distance_within is the distance up to its bound). Only where the scans
   // prefilter: on SE(2) and SO(2) products the plain join is faster
   // (SE(2)^8 0.87x), since their bound is the distance itself; in R^d the
-  // squared bounds, with no root, pay (NN_AllPairs R^6-R^12 at 10^4 states,
-  // docs/PERFORMANCE.md).
+  // squared keys, with no root, pay (NN_AllPairs R^6-R^16 at 10^4 states
+  // 1.7-3.0x, docs/PERFORMANCE.md "Batch planners").
   void scan_all_pairs(double r, std::vector<NeighborPair>& out) const {
     out.clear();
     const std::span<const Id> ids = linear_.ids();
