@@ -95,8 +95,7 @@ bool grows(const std::string& backend, const std::string& spec) {
   // first, or compares bounded distances (an SO(3) atom).
   if (backend == kAutoScan) {
     const std::vector<Atom> atoms = parse_space_spec(spec).atoms();
-    return scan_bounds_first(atoms) ||
-           std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
+    return scan_bounds_first(atoms) || has_rotation3(atoms);
   }
   if (!rnn_baseline_of(backend).empty()) return false;
   if (const NnBackendEntry* entry = nn_backends().find(backend))

@@ -93,7 +93,7 @@ TEST_P(AutoOracle, ScanBoundsAreLowerBounds) {
       bounds.lower_bounds(q, lower.data());
       for (std::size_t j = 0; j < order.size(); ++j) {
         const double d = space.distance(q, data.data() + order[j] * size);
-        ASSERT_FALSE(bounds.skips(lower[j], d)) << "state " << order[j] << ": bound " << lower[j] << ", distance " << d;
+        ASSERT_LE(lower[j], bounds.limit(d)) << "state " << order[j] << ": bound " << lower[j] << ", distance " << d;
         EXPECT_GE(lower[j], 0.0);
         const double bound = bounds.bound_of(lower[j]);
         // auto's R^d scan takes the key's root as the distance itself.

@@ -1,7 +1,9 @@
 // KBest, which every k-NN query of every backend (the linear oracle's too)
 // keeps its answer in, against sorting every candidate: the same k, in the
 // same order, ties at the k-th distance keeping the smaller ids, on both of
-// its layouts (a sorted array up to KBest::kSortedMax, a heap above).
+// its layouts (a sorted array up to KBest::kSortedMax, cut back to k at 2k
+// above), and with k above the candidates (every one kept, one sort at the
+// end).
 
 #include <gtest/gtest.h>
 
@@ -31,8 +33,8 @@ std::vector<Neighbor> candidates(std::size_t n, std::mt19937& rng) {
 TEST(KBest, KeepsTheKClosestInOrderOnBothLayouts) {
   std::mt19937 rng(7);
   const std::size_t big = KBest::kSortedMax;
-  for (std::size_t k :
-       {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{7}, big - 1, big, big + 1, std::size_t{300}})
+  for (std::size_t k : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{7}, big - 1, big, big + 1,
+                        std::size_t{300}, std::size_t{5000}})
     for (std::size_t n : {std::size_t{0}, std::size_t{5}, big, std::size_t{1000}})
       for (int trial = 0; trial < 5; ++trial) {
         const std::vector<Neighbor> all = candidates(n, rng);
@@ -45,12 +47,22 @@ TEST(KBest, KeepsTheKClosestInOrderOnBothLayouts) {
             seen.push_back(c);
             continue;
           }
-          // The bound is the k-th best of what was offered so far.
+          // The bound is the k-th best of what was offered so far (sorted
+          // layout), or between that and the k-th best of the first k
+          // offered (the cut layout's, which lags between cuts).
           std::vector<Neighbor> sorted = seen;
           std::sort(sorted.begin(), sorted.end(), closer);
-          const double want_bound =
-              k > 0 && sorted.size() >= k ? sorted[k - 1].distance : std::numeric_limits<double>::infinity();
-          ASSERT_EQ(best.bound(), want_bound) << "k = " << k << ", n = " << n << ", after " << seen.size();
+          const double inf = std::numeric_limits<double>::infinity();
+          const double want_bound = k > 0 && sorted.size() >= k ? sorted[k - 1].distance : inf;
+          if (k <= KBest::kSortedMax) {
+            ASSERT_EQ(best.bound(), want_bound) << "k = " << k << ", n = " << n << ", after " << seen.size();
+          } else {
+            ASSERT_GE(best.bound(), want_bound) << "k = " << k << ", n = " << n << ", after " << seen.size();
+            std::vector<Neighbor> first(seen.begin(), seen.begin() + std::ptrdiff_t(std::min(k, seen.size())));
+            std::sort(first.begin(), first.end(), closer);
+            const double loosest = seen.size() >= k ? first.back().distance : inf;
+            ASSERT_LE(best.bound(), loosest) << "k = " << k << ", n = " << n << ", after " << seen.size();
+          }
           best.offer(c.id, c.distance);
           seen.push_back(c);
         }

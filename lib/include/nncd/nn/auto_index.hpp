@@ -91,6 +91,7 @@
 #include "nncd/nn/k_best.hpp"
 #include "nncd/nn/kd_tree.hpp"
 #include "nncd/nn/linear.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/nn/scan_bounds.hpp"
 #include "nncd/space/euclidean.hpp"
 
@@ -101,13 +102,17 @@ inline constexpr bool is_euclidean_l2 = false;
 template <int D>
 inline constexpr bool is_euclidean_l2<Euclidean<D, Norm::kL2>> = true;
 
+/// Whether a space has an SO(3) atom: auto's scan then compares bounded
+/// distances, whose chord sets states aside without an acos.
+inline bool has_rotation3(const std::vector<Atom>& atoms) {
+  return std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
+}
+
 /// Whether auto's scan bounds every state first, a chunk at a time
 /// (scan_bounds.hpp): in a product with an SO(3) atom, and in R^d under L2.
 inline bool scan_bounds_first(const std::vector<Atom>& atoms) {
-  const bool rotation3 =
-      std::any_of(atoms.begin(), atoms.end(), [](const Atom& a) { return a.kind == AtomKind::kSO3; });
   const bool lone_l2 = atoms.size() == 1 && atoms[0].kind == AtomKind::kEuclideanL2;
-  return (rotation3 && atoms.size() >= 2) || lone_l2;
+  return (has_rotation3(atoms) && atoms.size() >= 2) || lone_l2;
 }
 
 struct AutoOptions {
@@ -133,9 +138,9 @@ class AutoIndex final : public NearestNeighbors {
       : NearestNeighbors(store),
         space_(std::move(space)),
         options_(options),
-        bounded_scan_(has_rotation3(space_) || scan_bounds_first(space_.atoms())),
+        bounded_scan_(has_rotation3(space_.atoms()) || scan_bounds_first(space_.atoms())),
         prefilters_(scan_bounds_first(space_.atoms())),
-        bound_cost_(has_rotation3(space_) ? options.bound_cost : options.l2_bound_cost),
+        bound_cost_(has_rotation3(space_.atoms()) ? options.bound_cost : options.l2_bound_cost),
         node_cost_(KdTree<S>::uses_tight_boxes(options.tree, space_.atoms())
                        ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
                        : options.plane_node_cost),
@@ -322,12 +327,6 @@ class AutoIndex final : public NearestNeighbors {
     return query(std::as_const(index));
   }
 
-  static bool has_rotation3(const S& space) {
-    for (const Atom& atom : space.atoms())
-      if (atom.kind == AtomKind::kSO3) return true;
-    return false;
-  }
-
   // The linear scan, skipping states surely beyond bound() (the header):
   // visit(id, d, b) for each state whose bounded distance d against the
   // bound b was computed. Returns how many were.
@@ -419,7 +418,7 @@ class AutoIndex final : public NearestNeighbors {
         [&](Id id, double d, double) {
           if (d <= r) out.push_back({id, d});
         });
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     stats_.reported += out.size();
   }
 

@@ -52,6 +52,7 @@
 #include "nncd/nn/cgal_kd_detail.hpp"
 #include "nncd/nn/id_set.hpp"
 #include "nncd/nn/index.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -128,7 +129,7 @@ class CgalKdTree final : public NearestNeighbors {
       stats_.nodes_visited += search.internals_visited() + search.leafs_visited();
       for (const auto& [point, d] : search) out.push_back({point.id, d});
     }
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     if (!out.empty() && out.size() < ids_.size()) {
       // CGAL's set holds every state nearer than d_k, but maybe not all of
       // those at d_k (see the header comment).
@@ -139,7 +140,7 @@ class CgalKdTree final : public NearestNeighbors {
         out.clear();
         for (const Neighbor& e : evaluated_)
           if (e.distance <= d_k) out.push_back(e);
-        std::sort(out.begin(), out.end(), closer);
+        sort_closest_first(out);
       }
       out.resize(std::min(k, out.size()));
     }
@@ -198,7 +199,7 @@ class CgalKdTree final : public NearestNeighbors {
   void search_within(const Point& query, double r, std::vector<Neighbor>& out) const {
     out.clear();
     tree_.search(CGAL::Emptyset_iterator(), cgal_kd_detail::Ball<S>(space_, query.x, r, out, stats_));
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
   }
 
   S space_;

@@ -41,6 +41,7 @@
 #include "nncd/nn/id_set.hpp"
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/k_best.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -158,7 +159,7 @@ class Gnat final : public NearestNeighbors {
     out.clear();
     Within found{out, r};
     search(q, found);
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     stats_.reported += out.size();
   }
 

@@ -38,6 +38,7 @@
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/k_best.hpp"
 #include "nncd/nn/kd_tree_detail.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -142,7 +143,7 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
   void within(const double* q, double r, std::vector<Neighbor>& out) const override {
     out.clear();
     if (root_ != kNone) search_r(root_, q, r, out);
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     stats_.reported += out.size();
   }
 
@@ -303,7 +304,7 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
           double bound = best.bound();
           for (std::size_t i = 0; i < leaf.ids.size(); ++i, x += dim_) {
             const double d = space_.distance_within(q, x, bound);
-            if (d <= bound) {  // most candidates fail here, before the heap
+            if (d <= bound) {  // most candidates fail here, before KBest
               best.offer(leaf.ids[i], d);
               bound = best.bound();
             }

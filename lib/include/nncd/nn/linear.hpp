@@ -8,6 +8,7 @@
 
 #include "nncd/nn/index.hpp"
 #include "nncd/nn/k_best.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/space/space.hpp"
 
 namespace nncd {
@@ -71,7 +72,7 @@ class LinearIndex final : public NearestNeighbors {
       const double d = space_.distance(q, store()[id]);
       if (d <= r) out.push_back({id, d});
     }
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     stats_.dist_evals += ids_.size();
     stats_.reported += out.size();
   }

@@ -63,6 +63,7 @@
 #include <vector>
 
 #include "nncd/nn/index.hpp"
+#include "nncd/nn/neighbor_sort.hpp"
 #include "nncd/nn/random_grid_design.hpp"
 #include "nncd/nn/random_grid_detail.hpp"
 #include "nncd/space/space.hpp"
@@ -214,7 +215,7 @@ class RandomGrid final : public NearestNeighbors {
         }
       }
     }
-    std::sort(out.begin(), out.end(), closer);
+    sort_closest_first(out);
     stats_.reported += out.size();
   }
 

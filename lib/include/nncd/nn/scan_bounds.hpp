@@ -13,11 +13,11 @@
 //     no acos;
 // weighted and summed as the space sums its atoms (atom.hpp); in a space of
 // one L2 atom (R^d), the squared distance instead, so that the pass takes no
-// square root (its keys are then in squared units: skips() compares them
-// with the squared bound). The scan then
-// computes the exact distance only for states whose bound does not already
-// put them past the best so far or the radius (skips()), and in the same
-// order as before, so its answers are the plain scan's, ties included.
+// square root (its keys are then in squared units, and limit() squares the
+// bound they are held against). The scan then computes the exact distance
+// only for states whose key does not already put them past the best so far
+// or the radius (key > limit(bound)), and in the same order as before, so
+// its answers are the plain scan's, ties included.
 //
 // The kernels are compiled for baseline x86-64 and for AVX2, picked at run
 // time (GCC's target_clones), since Debian builds for the baseline.
@@ -48,22 +48,18 @@ class ScanBounds {
   static constexpr std::size_t kChunk = 64;
 
   /// out[j], the key of a lower bound of distance(q, state start + j), for
-  /// j < n <= kChunk: the bound itself, or its square where squared().
-  /// Up to rounding: compare with skips(), never directly.
+  /// j < n <= kChunk: the bound itself, or its square in a space of one L2
+  /// atom. Up to rounding: compare with limit(), never with a distance.
   void chunk_bounds(const double* q, std::size_t start, std::size_t n, double* out) const;
   /// The keys of every state, out[j] for state j.
   void lower_bounds(const double* q, double* out) const;
-  /// Whether keys are squared bounds (a space of one L2 atom).
-  bool squared() const { return squared_; }
   /// The lower bound a key stands for.
   double bound_of(double key) const { return squared_ ? std::sqrt(key) : key; }
 
-  /// Whether a state of key `lower` is surely farther than `bound`: with a
+  /// The key above which a state is surely farther than `bound`: with a
   /// margin for the different rounding of the bound and of the distance
-  /// (relative, and absolute for SO(3)'s chord near 0).
-  bool skips(double lower, double bound) const { return lower > limit(bound); }
-  /// The key above which skips(key, bound) holds: a scan whose bound is
-  /// unchanged compares keys with it alone.
+  /// (relative, and absolute for SO(3)'s chord near 0). A scan whose bound
+  /// is unchanged compares keys with it alone.
   double limit(double bound) const {
     return (squared_ ? bound * bound * (1.0 + 2e-9) : bound * (1.0 + 1e-9)) + absolute_slack_;
   }
