@@ -134,21 +134,8 @@ struct AutoOptions {
 template <BoxBoundedSpace S>
 class AutoIndex final : public NearestNeighbors {
  public:
-  AutoIndex(S space, const StateStore& store, AutoOptions options = {})
-      : NearestNeighbors(store),
-        space_(std::move(space)),
-        options_(options),
-        bounded_scan_(has_rotation3(space_.atoms()) || scan_bounds_first(space_.atoms())),
-        prefilters_(scan_bounds_first(space_.atoms())),
-        bound_cost_(has_rotation3(space_.atoms()) ? options.bound_cost : options.l2_bound_cost),
-        node_cost_(KdTree<S>::uses_tight_boxes(options.tree, space_.atoms())
-                       ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
-                       : options.plane_node_cost),
-        next_trial_(first_trial()),
-        linear_(space_, store),
-        bounds_(space_.atoms()) {
-    if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
-  }
+  AutoIndex(const S& space, const StateStore& store, AutoOptions options = {})
+      : AutoIndex(space, space.atoms(), store, options) {}
 
   /// Whether the scan's key is the squared distance itself (R^d under L2).
   static constexpr bool kKeyIsDistance = is_euclidean_l2<S>;
@@ -235,6 +222,23 @@ class AutoIndex final : public NearestNeighbors {
   }
 
  private:
+  // The space's atoms are taken once (a product builds them anew per call,
+  // and a planner may make many small indexes).
+  AutoIndex(const S& space, const std::vector<Atom>& atoms, const StateStore& store, AutoOptions options)
+      : NearestNeighbors(store),
+        space_(space),
+        options_(options),
+        bounded_scan_(has_rotation3(atoms) || scan_bounds_first(atoms)),
+        prefilters_(scan_bounds_first(atoms)),
+        bound_cost_(has_rotation3(atoms) ? options.bound_cost : options.l2_bound_cost),
+        node_cost_(KdTree<S>::uses_tight_boxes(options.tree, atoms)
+                       ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
+                       : options.plane_node_cost),
+        next_trial_(first_trial()),
+        linear_(space_, store),
+        bounds_(prefilters_ ? ScanBounds(atoms) : ScanBounds()) {
+    if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
+  }
   bool settled() const { return settled_on_tree_; }
   // Whether the scan bounds states first at its present size.
   bool prefilters_now() const { return prefilters_ && linear_.size() >= kPrefilterSize; }
