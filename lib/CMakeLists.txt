@@ -18,7 +18,8 @@ target_link_libraries(nncd_volume PUBLIC nncd_space)
 nncd_target_defaults(nncd_volume)
 
 # nncd::nn: NN backends, templates over the space in headers, and what of
-# them needs no space type (random_grid's design) compiled once here.
+# them needs no space type (the result sort, the scans' bounding kernels,
+# random_grid's design) compiled once here.
 add_library(nncd_nn STATIC src/nn/neighbor_sort.cpp src/nn/random_grid_design.cpp src/nn/scan_bounds.cpp)
 target_link_libraries(nncd_nn PUBLIC nncd_space)
 nncd_target_defaults(nncd_nn)

@@ -34,12 +34,10 @@ void expect_matches_oracle(const std::string& spec_text, const Backend& backend,
     const double r_n = o.n > 1 ? connection_radius(atoms, o.n, 1.0).r_n : 0.5;
     std::vector<double> radii = {0.0, 0.25 * r_n, r_n, 2.0 * r_n, space.extent() * 1.01};
     if (o.within_r_n) radii.resize(3);
-    const std::vector<std::size_t> ks = {0,
-                                         1,
-                                         2,
-                                         7,
-                                         static_cast<std::size_t>(k_n(space.dimension(), o.n + 2)),
-                                         static_cast<std::size_t>(o.n),
+    const std::vector<std::size_t> ks = {0, 1, 2, 7, static_cast<std::size_t>(k_n(space.dimension(), o.n + 2)),
+                                         // above KBest's sorted layout (n >= 195) and below n / 2: its bound
+                                         // lags between cuts, and the searches prune with it
+                                         static_cast<std::size_t>(o.n) / 3, static_cast<std::size_t>(o.n),
                                          static_cast<std::size_t>(o.n) + 3};
 
     auto compare_all = [&](const char* phase) {

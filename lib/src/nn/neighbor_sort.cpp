@@ -4,6 +4,7 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -29,7 +30,8 @@ constexpr std::size_t kBuckets = std::size_t{1} << kDigitBits;
 
 void sort_closest_first(std::span<Neighbor> results) {
   const std::size_t n = results.size();
-  if (n < kRadixSortMin) {
+  // (The slot is packed in 32 bits, and the bucket counts are 32-bit.)
+  if (n < kRadixSortMin || n > std::numeric_limits<std::uint32_t>::max()) {
     std::sort(results.begin(), results.end(), Closer{});
     return;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <stdexcept>
@@ -112,6 +113,15 @@ NNCD_SCAN_KERNEL void so3_chord(Columns cols, std::size_t start, const double* q
   }
 }
 
+// Bit j set where keys[j] <= limit: a full chunk is compared four keys a
+// compare, with no branch per key (a branch per key was half of auto's
+// k-NN scan in R^8, the kept keys being few and anywhere).
+NNCD_SCAN_KERNEL std::uint64_t chunk_at_most(const double* __restrict keys, double limit) {
+  std::uint64_t mask = 0;
+  for (std::size_t j = 0; j < ScanBounds::kChunk; ++j) mask |= std::uint64_t(keys[j] <= limit) << j;
+  return mask;
+}
+
 #undef NNCD_SCAN_KERNEL
 
 }  // namespace scan_kernels
@@ -171,6 +181,13 @@ void ScanBounds::chunk_bounds(const double* q, std::size_t start, std::size_t n,
     first = false;
   }
   if (first) std::fill(out, out + n, 0.0);  // no atoms: no bound
+}
+
+std::uint64_t ScanBounds::at_most(const double* keys, std::size_t n, double limit) {
+  if (n == kChunk) return scan_kernels::chunk_at_most(keys, limit);
+  std::uint64_t mask = 0;
+  for (std::size_t j = 0; j < n; ++j) mask |= std::uint64_t(keys[j] <= limit) << j;
+  return mask;
 }
 
 void ScanBounds::lower_bounds(const double* q, double* out) const {

@@ -58,8 +58,8 @@
 // on the winner.
 //
 // While it scans, a space with an SO(3) atom scans with bounded distances
-// (distance_within against the best distance so far, for nearest and k-NN,
-// or the radius): the chord of SO(3) then sets most states aside without
+// (distance_within against the best distance so far for nearest, KBest's
+// bound for k-NN, or the radius): the chord of SO(3) then sets most states aside without
 // their acos, which is most of such a distance's cost (space/so3.hpp). A
 // product with an SO(3) atom (SE(3), robot powers of it) also bounds every
 // state's distance first, a chunk of states at a time, in vector arithmetic
@@ -79,6 +79,7 @@
 // it can matter).
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -367,18 +368,24 @@ class AutoIndex final : public NearestNeighbors {
         continue;
       }
       bounds_.chunk_bounds(q, start, n, lower);
+      // The states within the limit as it stood before the chunk, in order;
+      // each is checked again against the limit as the visits tighten it.
+      std::uint64_t kept = ScanBounds::at_most(lower, n, limit);
       if constexpr (kKeyIsDistance) {
-        for (std::size_t j = 0; j < n; ++j)
+        for (; kept != 0; kept &= kept - 1) {
+          const std::size_t j = std::size_t(std::countr_zero(kept));
           if (lower[j] <= limit) evaluate_key(start + j, lower[j]);
+        }
         continue;
       }
       // The kept states' rows are fetched together first: in a store past
       // the caches each would be a miss of its own, one at a time
       // (NN_Within R^32 at 10^5 states, 10% kept: 1.8x slower unfetched).
-      for (std::size_t j = 0; j < n; ++j)
-        if (lower[j] <= limit) prefetch_row(store()[ids[start + j]]);
-      for (std::size_t j = 0; j < n; ++j)
+      for (std::uint64_t k = kept; k != 0; k &= k - 1) prefetch_row(store()[ids[start + std::countr_zero(k)]]);
+      for (; kept != 0; kept &= kept - 1) {
+        const std::size_t j = std::size_t(std::countr_zero(kept));
         if (lower[j] <= limit) evaluate(start + j);
+      }
     }
     return evaluated;
   }

@@ -15,7 +15,7 @@
 //    from a query to a whole subtree from below.
 //  * Queries go best-first (OMPL's order: smallest d(q, pivot) - radius
 //    first). A subtree is pruned only when it lies strictly beyond the
-//    current k-th distance (or r) by a margin that covers rounding in the
+//    current bound (KBest's, at least the k-th distance; or r) by a margin that covers rounding in the
 //    computed metric (SO(3)'s acos loses up to ~5e-8 near 0), so results,
 //    ties by id included, equal the linear oracle's exactly.
 //  * insert() descends to the nearest pivot at each level, widening ranges

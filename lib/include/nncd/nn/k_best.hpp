@@ -41,9 +41,10 @@ class KBest {
   /// with a smaller id, so searches prune only strictly beyond it.
   double bound() const { return bound_; }
 
-  /// Until k are held the candidates are only collected, and ordered once
-  /// when the k-th arrives: a k above the index's size (every state
-  /// wanted) then costs one sort in finish() and nothing per candidate.
+  /// Until k are held the candidates are only collected (when the k-th
+  /// arrives, sorted in the sorted layout; their largest distance is the
+  /// first bound in the cut layout): a k above the index's size (every
+  /// state wanted) then costs one sort in finish() and nothing per candidate.
   void offer(Id id, double distance) {
     if (k_ == 0 || distance > bound_) return;
     const Neighbor n{id, distance};

@@ -216,7 +216,8 @@ class KdTree final : public NearestNeighbors, private kd_tree_detail::SplitTree 
   }
 
   // Depth-first, nearer child first; `bound()` is the current pruning radius
-  // (the k-th best so far, or r), `scan(leaf)` handles a leaf.
+  // (at least the k-th best so far, KBest's bound; or r), `scan(leaf)`
+  // handles a leaf.
   template <class Bound, class Scan>
   void descend(int node, double total, Cursor& c, const Bound& bound, const Scan& scan) const {
     ++stats_.nodes_visited;

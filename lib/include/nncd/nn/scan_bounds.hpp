@@ -24,6 +24,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "nncd/space/atom.hpp"
@@ -46,11 +47,15 @@ class ScanBounds {
   /// States a chunk: a scan bounds a chunk, then visits it, so the bounds
   /// stay in L1 (and on the stack).
   static constexpr std::size_t kChunk = 64;
+  static_assert(kChunk <= 64, "at_most() returns a chunk as the bits of one word");
 
   /// out[j], the key of a lower bound of distance(q, state start + j), for
   /// j < n <= kChunk: the bound itself, or its square in a space of one L2
   /// atom. Up to rounding: compare with limit(), never with a distance.
   void chunk_bounds(const double* q, std::size_t start, std::size_t n, double* out) const;
+  /// Bit j set where keys[j] <= limit, for j < n <= kChunk: the states of a
+  /// chunk that a scan must look at, found without a branch per state.
+  static std::uint64_t at_most(const double* keys, std::size_t n, double limit);
   /// The keys of every state, out[j] for state j.
   void lower_bounds(const double* q, double* out) const;
   /// The lower bound a key stands for.
