@@ -25,7 +25,10 @@ constexpr int kCountedQueries = 16;
 // (AutoOptions::probe_queries), so that a static query is timed on the
 // structure auto settled on, not on its trial (docs/PERFORMANCE.md). The
 // cached index is rebuilt whenever another benchmark ran in between, as
-// random interleaving makes it do every repetition.
+// random interleaving makes it do every repetition, and for each kind of
+// query: auto settles once, on the queries it is first asked, and a
+// nearest-query trial's tree is not what it would choose for R-NN (R^12 at
+// 10^5: R-NN on it 4.1x slower than on the scan).
 constexpr int kWarmUpQueries = 2 * AutoOptions{}.probe_queries;
 
 enum class Op { kNearest, kKNearest, kWithin, kAllPairs, kBuild, kInsert };
@@ -33,14 +36,15 @@ const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"},
                                                       {Op::kWithin, "Within"},   {Op::kAllPairs, "AllPairs"},
                                                       {Op::kBuild, "Build"},     {Op::kInsert, "Insert"}};
 
-// The built index of the benchmark group being run, kept across its ops.
-NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data) {
+// The built index of the benchmark being run, kept across its repetitions
+// while nothing else runs in between.
+NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data, const std::string& op) {
   static std::string key;
   static std::unique_ptr<NearestNeighbors> index;
   // The data set's generation, not its name: a set rebuilt for the same
   // (space, n) is a new object, and an index over the old one would read
   // freed states (nn_data.hpp).
-  const std::string wanted = backend + "#" + std::to_string(data.generation);
+  const std::string wanted = backend + "#" + std::to_string(data.generation) + "#" + op;
   if (key != wanted || !index) {
     index.reset();
     index = make_bench_index(backend, data);
@@ -59,7 +63,7 @@ void report(benchmark::State& state, const NnStats& before, const NnStats& after
 
 void run_query(benchmark::State& state, const std::string& backend, const std::string& spec, int n, Op op) {
   const NnDataset& data = nn_dataset(spec, n);
-  NearestNeighbors& index = cached_index(backend, data);
+  NearestNeighbors& index = cached_index(backend, data, std::to_string(static_cast<int>(op)));
   std::vector<Neighbor> out;
   std::vector<NeighborPair> pairs;
   auto query = [&](std::size_t i) {
