@@ -282,7 +282,7 @@ int run_plan(const PlanArgs& args, std::ostream& out) {
     if (!tree)
       json["neighborhoods"] = batch_neighbors_name(all_pairs ? BatchNeighbors::kAllPairs : BatchNeighbors::kPerVertex);
     json["nn_backend"] = args.nn;
-    json["nn_structure"] = raw->structure();  // what the index settled on (auto: linear or kd_tree)
+    json["nn_structure"] = raw->structure();  // what the index settled on (auto: per kind where they differ)
     json["checker"] = checker_name;
     json["vertices"] = result.vertices;
     json["edges"] = result.edges;

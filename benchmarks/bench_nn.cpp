@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <functional>
+#include <tuple>
 
 #include "nn_backends.hpp"
 #include "nn_data.hpp"
@@ -37,14 +38,16 @@ const std::vector<std::pair<Op, std::string>> kOps = {{Op::kNearest, "Nearest"},
                                                       {Op::kBuild, "Build"},     {Op::kInsert, "Insert"}};
 
 // The built index of the benchmark being run, kept across its repetitions
-// while nothing else runs in between.
-NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data, const std::string& op) {
-  static std::string key;
-  static std::unique_ptr<NearestNeighbors> index;
+// while nothing else runs in between; one per kind of query, since auto
+// decides per kind and a row must time what it settles on for its own.
+NearestNeighbors& cached_index(const std::string& backend, const NnDataset& data, Op op) {
   // The data set's generation, not its name: a set rebuilt for the same
   // (space, n) is a new object, and an index over the old one would read
   // freed states (nn_data.hpp).
-  const std::string wanted = backend + "#" + std::to_string(data.generation) + "#" + op;
+  using Key = std::tuple<std::string, std::uint64_t, Op>;
+  static Key key;
+  static std::unique_ptr<NearestNeighbors> index;
+  const Key wanted{backend, data.generation, op};
   if (key != wanted || !index) {
     index.reset();
     index = make_bench_index(backend, data);
@@ -63,7 +66,7 @@ void report(benchmark::State& state, const NnStats& before, const NnStats& after
 
 void run_query(benchmark::State& state, const std::string& backend, const std::string& spec, int n, Op op) {
   const NnDataset& data = nn_dataset(spec, n);
-  NearestNeighbors& index = cached_index(backend, data, std::to_string(static_cast<int>(op)));
+  NearestNeighbors& index = cached_index(backend, data, op);
   std::vector<Neighbor> out;
   std::vector<NeighborPair> pairs;
   auto query = [&](std::size_t i) {

@@ -144,7 +144,7 @@ std::vector<double> uniform_states(const RealVector& space, int n, std::uint64_t
 struct Grown {
   std::string structure;
   NnStats stats;
-  std::size_t next_trial;
+  std::size_t next_trial;  // of the nearest queries
 };
 
 // RRT*'s pattern (nearest, then R-NN, then insert) on the states given.
@@ -161,13 +161,14 @@ Grown grow(const RealVector& space, const std::vector<double>& states, AutoOptio
     }
     index.insert(id);
   }
-  return {index.structure(), index.stats(), index.next_trial()};
+  return {index.structure(), index.stats(), index.next_trial(NnQuery::kNearest)};
 }
 
 // The same space, size and queries: the tree is kept on states that fill 3
 // of the 16 coordinates, where it prunes as in R^3, and dropped on states
 // that fill all 16, where a query visits most leaves. A crossover from d
-// alone gets one of them wrong.
+// alone gets one of them wrong. The kinds asked together (nearest and R-NN)
+// are decided together.
 TEST(AutoIndex, DecidesOnTheData) {
   const RealVector space(16);
   const AutoOptions defaults;
@@ -190,19 +191,22 @@ TEST(AutoIndex, DecidesOnTheData) {
 TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   const RealVector space(3);
   const StateStore store = sampled_store(space, 100, 7);
-  // The tree wins: a trial at 20 states, decided after 3 queries.
+  constexpr NnQuery kNearest = NnQuery::kNearest;
+  // The tree wins: a trial from 20 states, decided after 3 queries.
   AutoIndex<RealVector> wins(space, store, options_of(0.0, 20, 3));
   for (Id id = 0; id < 19; ++id) wins.insert(id);
   EXPECT_EQ(wins.structure(), "linear");
-  EXPECT_FALSE(wins.on_trial());
   wins.reset_stats();
   wins.nearest(store[0]);
+  EXPECT_FALSE(wins.on_trial(kNearest));
   EXPECT_EQ(wins.stats().dist_evals, 19u);  // the scan's work, counted as auto's
   wins.insert(19);
-  EXPECT_TRUE(wins.on_trial());
-  EXPECT_EQ(wins.structure(), "linear");  // not settled while on trial
+  EXPECT_FALSE(wins.on_trial(kNearest));  // the trial starts with the next query
+  EXPECT_FALSE(wins.keeps_tree());
   wins.reset_stats();
   EXPECT_EQ(wins.nearest(store[3])->id, 3u);
+  EXPECT_TRUE(wins.on_trial(kNearest));
+  EXPECT_EQ(wins.structure(), "linear");   // not settled while on trial
   EXPECT_GT(wins.stats().dist_evals, 0u);  // the trial tree's, counted as auto's
   EXPECT_LT(wins.stats().dist_evals, 20u);
   EXPECT_GT(wins.stats().nodes_visited, 0u);
@@ -210,33 +214,39 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   EXPECT_EQ(wins.nearest(store[20])->id, 20u);
   EXPECT_TRUE(wins.remove(20));                 // and removals
   EXPECT_NE(wins.nearest(store[20])->id, 20u);  // the third query ends the trial
-  EXPECT_FALSE(wins.on_trial());
+  EXPECT_FALSE(wins.on_trial(kNearest));
   EXPECT_EQ(wins.structure(), "kd_tree");
-  EXPECT_EQ(wins.next_trial(), 0u);
+  EXPECT_EQ(wins.next_trial(kNearest), 0u);
+  EXPECT_FALSE(wins.keeps_scan());  // the only kind asked is on the tree
   for (Id id = 0; id < 15; ++id) EXPECT_TRUE(wins.remove(id));
+  EXPECT_FALSE(wins.remove(3));
   EXPECT_EQ(wins.structure(), "kd_tree");  // never moves back
   EXPECT_EQ(wins.size(), 5u);
   wins.clear();
   EXPECT_EQ(wins.structure(), "linear");
-  EXPECT_EQ(wins.next_trial(), 20u);
+  EXPECT_EQ(wins.next_trial(kNearest), 20u);
+  EXPECT_TRUE(wins.keeps_scan());
+  EXPECT_FALSE(wins.keeps_tree());
 
   // The tree loses, far behind: dropped after kFewestProbes of its 32
   // queries, tried again at four times the size.
   AutoIndex<RealVector> loses(space, store, options_of(1e6, 20, 32));
   for (Id id = 0; id < 20; ++id) loses.insert(id);
-  EXPECT_TRUE(loses.on_trial());
-  for (int q = 0; q < AutoIndex<RealVector>::kFewestProbes; ++q) loses.nearest(store[q]);
-  EXPECT_FALSE(loses.on_trial());
+  for (int q = 0; q < AutoIndex<RealVector>::kFewestProbes; ++q) {
+    loses.nearest(store[q]);
+    EXPECT_EQ(loses.on_trial(kNearest), q + 1 < AutoIndex<RealVector>::kFewestProbes);
+  }
   EXPECT_EQ(loses.structure(), "linear");
-  EXPECT_EQ(loses.next_trial(), 80u);
+  EXPECT_EQ(loses.next_trial(kNearest), 80u);
+  EXPECT_FALSE(loses.keeps_tree());
   loses.reset_stats();
   loses.nearest(store[0]);
   EXPECT_EQ(loses.stats().dist_evals, 20u);
   EXPECT_EQ(loses.stats().nodes_visited, 0u);  // the scan again
-  for (Id id = 20; id < 79; ++id) loses.insert(id);
-  EXPECT_FALSE(loses.on_trial());
-  loses.insert(79);
-  EXPECT_TRUE(loses.on_trial());
+  for (Id id = 20; id < 80; ++id) loses.insert(id);
+  EXPECT_FALSE(loses.keeps_tree());
+  loses.nearest(store[0]);
+  EXPECT_TRUE(loses.on_trial(kNearest));
   // Not far behind (a tree priced at 1.5 times the scan, on 32 queries alike,
   // from the work a free-node trial counts on them): the trial runs its whole
   // course, and the next is at twice the size.
@@ -251,21 +261,116 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   AutoIndex<RealVector> close(space, store, options_of(per_node, 20, 32));  // split planes: in distances
   for (Id id = 0; id < 20; ++id) close.insert(id);
   int answered = 0;
-  for (; close.on_trial() && answered < 40; ++answered) close.nearest(store[0]);
+  do {
+    close.nearest(store[0]);
+    ++answered;
+  } while (close.on_trial(kNearest) && answered < 40);
   EXPECT_EQ(answered, 32);
   EXPECT_EQ(close.structure(), "linear");
-  EXPECT_EQ(close.next_trial(), 40u);
+  EXPECT_EQ(close.next_trial(kNearest), 40u);
 
-  // Batch-built: the trial starts with the build.
+  // Batch-built: the first query after the build starts the trial.
   std::vector<Id> all(100);
   for (Id id = 0; id < 100; ++id) all[id] = id;
   AutoIndex<RealVector> built(space, store, options_of(0.0, 20, 3));
   built.build(all);
-  EXPECT_TRUE(built.on_trial());
+  EXPECT_FALSE(built.on_trial(kNearest));
+  built.nearest(store[0]);
+  EXPECT_TRUE(built.on_trial(kNearest));
   AutoIndex<RealVector> small(space, store, options_of(0.0, 200, 3));
   small.build(all);
-  EXPECT_FALSE(small.on_trial());
-  EXPECT_EQ(small.next_trial(), 200u);
+  small.nearest(store[0]);
+  EXPECT_FALSE(small.on_trial(kNearest));
+  EXPECT_EQ(small.next_trial(kNearest), 200u);
+}
+
+// Every answer of `index` on the first `n` states of `store`, of both kinds,
+// is the linear oracle's.
+void expect_answers_as_the_scan(const AutoIndex<RealVector>& index, const LinearIndex<RealVector>& linear,
+                                const StateStore& store, Id queries, double r) {
+  std::vector<Neighbor> got, want;
+  for (Id q = 0; q < queries; ++q) {
+    ASSERT_EQ(index.nearest(store[q]), linear.nearest(store[q])) << "query " << q;
+    index.within(store[q], r, got);
+    linear.within(store[q], r, want);
+    ASSERT_EQ(got, want) << "query " << q;
+  }
+}
+
+// A kind of query first asked after a trial is decided on its own: in R^3,
+// nearest queries prune on the tree, R-NN queries that report every state do
+// not (the tree computes every distance and visits every node as well).
+// Both structures are then kept, and both answer as the scan does through
+// inserts and removals. Kinds asked on one trial are decided together.
+TEST(AutoIndex, DecidesAKindFirstAskedLaterOnItsOwn) {
+  const RealVector space(3);
+  const std::size_t n = 2000;
+  const StateStore store = sampled_store(space, n + 200, 10);
+  const double everything = 2.0 * space.extent();
+  AutoIndex<RealVector> index(space, store);
+  LinearIndex<RealVector> linear(space, store);
+  for (Id id = 0; id < n; ++id) index.insert(id), linear.insert(id);
+  for (Id q = 0; q < 32; ++q) index.nearest(store[q]);
+  ASSERT_EQ(index.structure(), "kd_tree");
+  EXPECT_FALSE(index.keeps_scan());
+  std::vector<Neighbor> out;
+  for (Id q = 0; q < 32; ++q) index.within(store[q], everything, out);
+  EXPECT_EQ(index.structure(NnQuery::kNearest), "kd_tree");
+  EXPECT_EQ(index.structure(NnQuery::kWithin), "linear");
+  EXPECT_FALSE(index.on_trial(NnQuery::kWithin));
+  EXPECT_GE(index.next_trial(NnQuery::kWithin), 2 * n);
+  EXPECT_EQ(index.structure(), "nearest:kd_tree,within:linear");
+  EXPECT_TRUE(index.keeps_tree());
+  EXPECT_TRUE(index.keeps_scan());
+  // R-NN now scans: only the answers' distances are computed (no node).
+  index.reset_stats();
+  index.within(store[0], everything, out);
+  EXPECT_EQ(out.size(), n);
+  EXPECT_EQ(index.stats().nodes_visited, 0u);
+  expect_answers_as_the_scan(index, linear, store, 20, 0.2);
+  for (Id id = n; id < n + 200; ++id) index.insert(id), linear.insert(id);
+  for (Id id = 0; id < n; id += 3) ASSERT_EQ(index.remove(id), linear.remove(id));
+  EXPECT_EQ(index.size(), linear.size());
+  expect_answers_as_the_scan(index, linear, store, 40, 0.2);
+  // A kind first asked now has a trial of its own, on the kept tree.
+  index.nearest_k(store[1], 5, out);
+  EXPECT_TRUE(index.on_trial(NnQuery::kNearestK));
+  EXPECT_EQ(index.structure(), "nearest:kd_tree,knn:linear,within:linear");
+
+  // Asked together from the start, nearest and R-NN share one trial, and
+  // its summed prices: here the R-NN queries' make the tree lose for both.
+  AutoIndex<RealVector> mixed(space, store);
+  for (Id id = 0; id < n; ++id) mixed.insert(id);
+  for (Id q = 0; q < 32; ++q) {
+    mixed.nearest(store[q]);
+    mixed.within(store[q], everything, out);
+  }
+  EXPECT_EQ(mixed.structure(), "linear");
+  EXPECT_EQ(mixed.next_trial(NnQuery::kNearest), mixed.next_trial(NnQuery::kWithin));
+  EXPECT_FALSE(mixed.keeps_tree());
+}
+
+// The scan is dropped once every kind asked is on the tree, and rebuilt from
+// the tree for a kind first asked below its trial's size.
+TEST(AutoIndex, RebuildsTheScanForAKindThatNeedsIt) {
+  const RealVector space(3);
+  const StateStore store = sampled_store(space, 400, 11);
+  AutoIndex<RealVector> index(space, store, options_of(0.0, 300, 3));
+  LinearIndex<RealVector> linear(space, store);
+  for (Id id = 0; id < 400; ++id) index.insert(id), linear.insert(id);
+  for (Id q = 0; q < 3; ++q) index.nearest(store[q]);
+  ASSERT_EQ(index.structure(), "kd_tree");
+  EXPECT_FALSE(index.keeps_scan());
+  for (Id id = 0; id < 200; ++id) ASSERT_EQ(index.remove(id), linear.remove(id));
+  index.insert(5), linear.insert(5);  // inserts reach the tree alone
+  std::vector<Neighbor> got, want;
+  index.within(store[7], 0.3, got);  // 201 states, below the trial's 300
+  EXPECT_TRUE(index.keeps_scan());
+  EXPECT_FALSE(index.on_trial(NnQuery::kWithin));
+  EXPECT_EQ(index.structure(), "nearest:kd_tree,within:linear");
+  linear.within(store[7], 0.3, want);
+  EXPECT_EQ(got, want);
+  expect_answers_as_the_scan(index, linear, store, 400, 0.3);
 }
 
 // A self-join on trial is decided before it runs, by radius queries at
@@ -285,9 +390,8 @@ TEST(AutoIndex, SelfJoinOnTrialDecidesFirst) {
   for (double node_cost : {0.0, 1e6}) {
     AutoIndex<RealVector> index(space, store, options_of(node_cost, 100, 8));
     index.build(all);
-    ASSERT_TRUE(index.on_trial());
     index.all_pairs_within(r, pairs);
-    EXPECT_FALSE(index.on_trial());
+    EXPECT_FALSE(index.on_trial(NnQuery::kAllPairs));
     EXPECT_EQ(index.structure(), node_cost == 0.0 ? "kd_tree" : "linear");
     EXPECT_EQ(pairs, expected);
   }

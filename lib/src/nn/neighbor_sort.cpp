@@ -12,10 +12,6 @@ namespace nncd {
 
 namespace {
 
-struct Closer {  // closer() as a type, so that std::sort inlines it
-  bool operator()(const Neighbor& a, const Neighbor& b) const { return closer(a, b); }
-};
-
 // The upper 32 bits of a non-negative double: its order, to 20 bits of
 // mantissa. Zero, -0 and NaN map to 0.
 std::uint32_t key_of(double distance) {
@@ -32,7 +28,7 @@ void sort_closest_first(std::span<Neighbor> results) {
   const std::size_t n = results.size();
   // (The slot is packed in 32 bits, and the bucket counts are 32-bit.)
   if (n < kRadixSortMin || n > std::numeric_limits<std::uint32_t>::max()) {
-    std::sort(results.begin(), results.end(), Closer{});
+    std::sort(results.begin(), results.end(), ClosestFirst{});
     return;
   }
   // (key << 32 | slot) in results, sorted on the key's digits, least
@@ -64,7 +60,7 @@ void sort_closest_first(std::span<Neighbor> results) {
   for (std::size_t begin = 0; begin < n;) {
     std::size_t end = begin + 1;
     while (end < n && entries[end] >> 32 == entries[begin] >> 32) ++end;
-    if (end - begin > 1) std::sort(sorted.begin() + begin, sorted.begin() + end, Closer{});
+    if (end - begin > 1) std::sort(sorted.begin() + begin, sorted.begin() + end, ClosestFirst{});
     begin = end;
   }
   std::copy(sorted.begin(), sorted.end(), results.begin());

@@ -10,24 +10,39 @@
 // twelve-dimensional, but their rotations weigh little against their
 // translations and the tree prunes as in six). So `auto` tries a tree:
 //
-//  * It scans until the index holds min_tree_size states. Then it builds a
-//    trial kd-tree from every state and lets it answer the next
-//    probe_queries queries (its answers are exact, so they are auto's),
-//    while inserts and removals go to the scan and the tree alike.
+//  * It decides per kind of query (nearest, k-NN, R-NN, the all-pairs
+//    self-join). A kind scans until the index holds min_tree_size states.
+//    Its next query then joins a trial: a kd-tree built from every state
+//    (or the one another kind keeps) answers the next probe_queries queries
+//    of the kinds on trial (its answers are exact, so they are auto's),
+//    while inserts and removals reach the scan and the tree alike.
 //  * It prices each trial query twice, in distance evaluations, from work
 //    that is counted, not timed (so the same run makes the same choice on
 //    any machine and load): the tree's as it did it, dist_evals + node_cost
 //    nodes_visited; the scan's as it would have done it, n states (bound_cost
 //    n, or l2_bound_cost n in R^d, + the answers where the scan bounds
 //    states first, see below).
-//  * If the tree's total is lower it stays, for good (a tree shrunk by
-//    removals is still a tree). Otherwise auto drops it, scans on, and tries
-//    again at twice the size: the trial builds then cost O(log n) per state.
-//    A tree priced at over twice the scan after 4 queries ends its trial
-//    there, and the next is at four times the size: a losing trial's
-//    queries and builds are what auto pays over the scan where the scan
-//    wins (NN_Grow R9-R16 at n = 1000 lost 11-13% with full trials at every
-//    doubling).
+//  * If the tree's total is lower, the kinds on trial stay on it, for good
+//    (a tree shrunk by removals is still a tree). Otherwise they scan on and
+//    are tried again at twice the size: the trial builds then cost O(log n)
+//    per state. A tree priced at over twice the scan after 4 queries ends
+//    the trial there, and the next is at four times the size: a losing
+//    trial's queries and builds are what auto pays over the scan where the
+//    scan wins (NN_Grow R9-R16 at n = 1000 lost 11-13% with full trials at
+//    every doubling).
+//  * Kinds asked together (RRT*'s nearest and R-NN) share one trial and are
+//    decided together, on their summed prices: the tree's upkeep on inserts
+//    is in node_cost, fitted on such mixes, so it is priced right only for
+//    the mix (decided each on its own, RRT*'s nearest queries took the tree
+//    in R^8 at 10^4 states and ran 0.90x, docs/PERFORMANCE.md). A kind first
+//    asked after a trial has one of its own, so one structure can win one
+//    kind and lose another on the same states (R^12 at 10^5: nearest 62 us
+//    on the tree, R-NN at the tree's radius 733 us on it, 150 us scanned).
+//  * The tree is kept while a kind is on it or on trial, the scan while a
+//    kind asked so far answers on it: an index whose kinds differ keeps
+//    both, and pays both upkeeps on an insert. A kind first asked once the
+//    scan is gone gets it back, rebuilt from the tree, if it does not start
+//    on a trial.
 //
 // node_cost and the bound costs are options of the registry entry; their
 // defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
@@ -52,10 +67,10 @@
 // pick the faster structure on RRT*'s own trees from R^3 to SE(3)^6, or one
 // level with it (docs/PERFORMANCE.md).
 //
-// An all-pairs self-join on a trial index is decided before it starts: the
-// trial tree answers probe_queries radius queries at indexed states spread
-// over the scan's order (discarded), priced as above, and the join then runs
-// on the winner.
+// A self-join whose trial is due is decided before it starts: the trial
+// tree answers the trial's remaining radius queries at indexed states spread
+// over the index's order (discarded), priced as above, and the join then
+// runs on the winner.
 //
 // While it scans, a space with an SO(3) atom scans with bounded distances
 // (distance_within against the best distance so far for nearest, KBest's
@@ -79,6 +94,7 @@
 // it can matter).
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -142,32 +158,53 @@ class AutoIndex final : public NearestNeighbors {
   static constexpr bool kKeyIsDistance = is_euclidean_l2<S>;
 
   std::string name() const override { return "auto"; }
-  /// The structure auto has settled on: the scan until a trial tree wins
-  /// (while on trial the tree answers, but the scan is still what auto is).
-  std::string structure() const override { return settled() ? tree_->name() : linear_.name(); }
-  /// The size at which the next trial tree is built (0 once on the tree).
-  std::size_t next_trial() const { return settled() ? 0 : next_trial_; }
-  /// Whether a trial tree is answering.
-  bool on_trial() const { return trial_left_ > 0; }
+  /// What the kinds of query asked so far have settled on: one name where
+  /// they agree ("linear" before any is asked), else each kind's, as in
+  /// "nearest:kd_tree,within:linear" (for the run record).
+  std::string structure() const override {
+    std::string each, common;
+    bool agree = true;
+    for (NnQuery kind : kDecided) {
+      if (!choice(kind).asked) continue;
+      const std::string on = structure(kind);
+      agree = agree && (common.empty() || common == on);
+      common = on;
+      if (!each.empty()) each += ',';
+      each.append(nn_query_capability(kind)).append(1, ':').append(on);
+    }
+    if (common.empty()) return linear_.name();
+    return agree ? common : each;
+  }
+  /// The structure a kind of query has settled on: the scan until its trial
+  /// tree wins (while on trial the tree answers, but the scan is still what
+  /// auto is for it).
+  std::string structure(NnQuery kind) const { return choice(kind).on == On::kTree ? "kd_tree" : linear_.name(); }
+  /// The size from which a kind's next query starts its trial (0 once it is
+  /// on the tree).
+  std::size_t next_trial(NnQuery kind) const { return choice(kind).on == On::kTree ? 0 : choice(kind).next_trial; }
+  /// Whether a trial tree is answering a kind's queries.
+  bool on_trial(NnQuery kind) const { return choice(kind).on == On::kTrial; }
+  /// Whether the index keeps a kd-tree, and a scan, of every state.
+  bool keeps_tree() const { return tree_ != nullptr; }
+  bool keeps_scan() const { return scan_kept_; }
 
   void build(std::span<const Id> ids) override {
     clear();
     linear_.build(ids);
     if (prefilters_)
       for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
-    if (linear_.size() >= next_trial_) start_trial();
   }
   void insert(Id id) override {
-    if (settled()) return tree_->insert(id);
-    const std::size_t before = linear_.size();
-    linear_.insert(id);
-    if (linear_.size() == before) return;  // already indexed
-    if (prefilters_) bounds_.push_back(store()[id]);
-    if (tree_) return tree_->insert(id);
-    if (linear_.size() >= next_trial_) start_trial();
+    if (scan_kept_) {
+      const std::size_t before = linear_.size();
+      linear_.insert(id);
+      if (linear_.size() == before) return;  // already indexed
+      if (prefilters_) bounds_.push_back(store()[id]);
+    }
+    if (tree_) tree_->insert(id);
   }
   bool remove(Id id) override {
-    if (settled()) return tree_->remove(id);
+    if (!scan_kept_) return tree_->remove(id);
     const std::size_t slot = linear_.slot_of(id);
     if (!linear_.remove(id)) return false;
     if (prefilters_) bounds_.swap_remove(slot);  // the same move as the scan's
@@ -176,14 +213,20 @@ class AutoIndex final : public NearestNeighbors {
   }
   void clear() override {
     tree_.reset();
-    settled_on_tree_ = false;
-    trial_left_ = 0;
-    next_trial_ = first_trial();
+    scan_kept_ = true;
+    for (Choice& c : choices_) {
+      c = Choice{};
+      c.next_trial = first_trial();
+    }
+    trial_ = Trial{};
     linear_.clear();
     bounds_.clear();
   }
-  std::size_t size() const override { return linear_or_tree().size(); }
-  void list(std::vector<Id>& out) const override { linear_or_tree().list(out); }
+  std::size_t size() const override { return scan_kept_ ? linear_.size() : tree_->size(); }
+  void list(std::vector<Id>& out) const override {
+    if (scan_kept_) return linear_.list(out);
+    tree_->list(out);
+  }
 
   /// A trial ends early, lost, once the tree has answered this many queries
   /// at over kFarBehind times the scan's price; the next is then at four
@@ -201,23 +244,29 @@ class AutoIndex final : public NearestNeighbors {
   static constexpr std::size_t kPrefilterSize = 48;
 
   std::optional<Neighbor> nearest(const double* q) const override {
-    if (tree_) return on_tree([&](const auto& tree) { return tree.nearest(q); });
+    constexpr NnQuery kind = NnQuery::kNearest;
+    if (tree_answers(kind)) return on_tree(kind, [&](const auto& tree) { return tree.nearest(q); });
     if (bounded_scan_) return scan_nearest(q);
     return counted(linear_, [&](const auto& scan) { return scan.nearest(q); });
   }
   void nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const override {
-    if (tree_) return on_tree([&](const auto& tree) { tree.nearest_k(q, k, out); });
+    constexpr NnQuery kind = NnQuery::kNearestK;
+    if (tree_answers(kind)) return on_tree(kind, [&](const auto& tree) { tree.nearest_k(q, k, out); });
     if (bounded_scan_) return scan_nearest_k(q, k, out);
     counted(linear_, [&](const auto& scan) { scan.nearest_k(q, k, out); });
   }
   void within(const double* q, double r, std::vector<Neighbor>& out) const override {
-    if (tree_) return on_tree([&](const auto& tree) { tree.within(q, r, out); });
+    constexpr NnQuery kind = NnQuery::kWithin;
+    if (tree_answers(kind)) return on_tree(kind, [&](const auto& tree) { tree.within(q, r, out); });
     if (bounded_scan_) return scan_within(q, r, out);
     counted(linear_, [&](const auto& scan) { scan.within(q, r, out); });
   }
   void all_pairs_within(double r, std::vector<NeighborPair>& out) const override {
-    if (on_trial()) decide_join(r);
-    if (tree_) return counted(*tree_, [&](const auto& tree) { tree.all_pairs_within(r, out); });
+    Choice& c = choice(NnQuery::kAllPairs);
+    c.asked = true;
+    if (c.on == On::kScan && size() >= c.next_trial) decide_join(r);
+    if (c.on == On::kTree) return counted(*tree_, [&](const auto& tree) { tree.all_pairs_within(r, out); });
+    keep_scan();
     if (prefilters_) return scan_all_pairs(r, out);
     counted(linear_, [&](const auto& scan) { scan.all_pairs_within(r, out); });
   }
@@ -235,57 +284,114 @@ class AutoIndex final : public NearestNeighbors {
         node_cost_(KdTree<S>::uses_tight_boxes(options.tree, atoms)
                        ? options.box_node_cost / (space_.state_size() + kDistanceSteps)
                        : options.plane_node_cost),
-        next_trial_(first_trial()),
         linear_(space_, store),
         bounds_(prefilters_ ? ScanBounds(atoms) : ScanBounds()) {
     if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
+    for (Choice& c : choices_) c.next_trial = first_trial();
   }
-  bool settled() const { return settled_on_tree_; }
+
+  // A kind of query's choice (the header): on the scan, on trial, or on the
+  // tree for good.
+  enum class On { kScan, kTrial, kTree };
+  struct Choice {
+    On on = On::kScan;
+    bool asked = false;
+    std::size_t next_trial = 0;  // the size from which its next query joins a trial
+  };
+  // The trial under way: the kinds that joined it are decided together, on
+  // their queries' summed prices.
+  struct Trial {
+    int left = 0, answered = 0;  // queries to go, and answered
+    double tree_work = 0.0, scan_work = 0.0;
+    bool under_way() const { return left > 0; }
+  };
+  // The kinds decided on, in NnQuery's order (their index in choices_).
+  static constexpr NnQuery kDecided[] = {NnQuery::kNearest, NnQuery::kNearestK, NnQuery::kWithin, NnQuery::kAllPairs};
+  Choice& choice(NnQuery kind) const { return choices_[std::size_t(kind)]; }
+
   // Whether the scan bounds states first at its present size.
-  bool prefilters_now() const { return prefilters_ && linear_.size() >= kPrefilterSize; }
-  const NearestNeighbors& linear_or_tree() const {
-    return settled() ? static_cast<const NearestNeighbors&>(*tree_) : linear_;
-  }
+  bool prefilters_now() const { return prefilters_ && size() >= kPrefilterSize; }
   std::size_t first_trial() const { return std::size_t(std::max(1, options_.min_tree_size)); }
 
-  // The trial (the header). The tree is built from every scanned state.
-  void start_trial() {
-    std::vector<Id> ids;
-    linear_.list(ids);
-    tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
-    tree_->build(ids);
-    trial_left_ = options_.probe_queries;
-    trial_answered_ = 0;
-    tree_work_ = scan_work_ = 0.0;
+  // Whether the tree answers this query of `kind`: it does on the tree and
+  // on trial, and the kind joins a trial here (the one under way, or a new
+  // one) once the index has grown to its next. Otherwise the scan answers,
+  // rebuilt if every kind asked before was on the tree.
+  bool tree_answers(NnQuery kind) const {
+    Choice& c = choice(kind);
+    c.asked = true;
+    if (c.on == On::kScan && size() >= c.next_trial) join_trial(c);
+    if (c.on != On::kScan) return true;
+    keep_scan();
+    return false;
+  }
+  // The trial (the header): the tree is built from every state, unless a
+  // kind is on one already.
+  void join_trial(Choice& c) const {
+    if (!trial_.under_way()) {
+      if (!tree_) {
+        std::vector<Id> ids;
+        list(ids);
+        tree_ = std::make_unique<KdTree<S>>(space_, store(), options_.tree);
+        tree_->build(ids);
+      }
+      trial_ = Trial{.left = options_.probe_queries};
+    }
+    c.on = On::kTrial;
   }
   // What the scan would have paid for a query that reported `reported`
   // states: every state's distance, or where it bounds first, every state's
   // bound and the distances of (at least) the states it reports.
   double scan_price(std::size_t reported) const {
-    const double n = double(linear_.size());
+    const double n = double(size());
     return prefilters_now() ? bound_cost_ * n + double(reported) : n;
   }
   double tree_price(const NnStats& work) const {
     return double(work.dist_evals) + node_cost_ * double(work.nodes_visited);
   }
+  // Decides every kind on trial: onto the tree for good, or back to the
+  // scan until twice (far behind: four times) the size.
   void end_trial() const {
-    trial_left_ = 0;
-    if (tree_work_ < scan_work_) {
-      settled_on_tree_ = true;
-      linear_.clear();
-      bounds_.clear();
+    const bool won = trial_.tree_work < trial_.scan_work;
+    const std::size_t next = (far_behind() ? 4 : 2) * size();
+    trial_.left = 0;
+    for (Choice& c : choices_) {
+      if (c.on != On::kTrial) continue;
+      c.on = won ? On::kTree : On::kScan;
+      if (!won) c.next_trial = next;
+    }
+    if (won) {
+      if (std::all_of(choices_.begin(), choices_.end(), [](const Choice& k) { return !k.asked || k.on == On::kTree; }))
+        drop_scan();
       return;
     }
-    next_trial_ = (far_behind() ? 4 : 2) * linear_.size();
-    tree_.reset();
+    keep_scan();
+    if (std::none_of(choices_.begin(), choices_.end(), [](const Choice& k) { return k.on == On::kTree; }))
+      tree_.reset();
   }
   // A trial tree this far behind the scan is not worth more queries, and
   // not worth another trial before four times the size.
-  bool far_behind() const { return tree_work_ > kFarBehind * scan_work_; }
-  // A query on the tree, priced while on trial.
+  bool far_behind() const { return trial_.tree_work > kFarBehind * trial_.scan_work; }
+  // The scan of every state, once no kind asked answers on it; and back,
+  // from the tree's states, when one does again.
+  void drop_scan() const {
+    scan_kept_ = false;
+    linear_.clear();
+    bounds_.clear();
+  }
+  void keep_scan() const {
+    if (scan_kept_) return;
+    std::vector<Id> ids;
+    tree_->list(ids);
+    linear_.build(ids);
+    if (prefilters_)
+      for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
+    scan_kept_ = true;
+  }
+  // A query of `kind` on the tree, priced while that kind is on trial.
   template <class Query>
-  decltype(auto) on_tree(Query&& query) const {
-    if (!on_trial()) return counted(*tree_, query);
+  decltype(auto) on_tree(NnQuery kind, Query&& query) const {
+    if (choice(kind).on != On::kTrial) return counted(*tree_, query);
     struct Price {
       const AutoIndex& self;
       NnStats before;
@@ -293,25 +399,30 @@ class AutoIndex final : public NearestNeighbors {
         const NnStats& after = self.stats_;
         const NnStats work{after.dist_evals - before.dist_evals, after.nodes_visited - before.nodes_visited,
                            after.reported - before.reported};
-        self.tree_work_ += self.tree_price(work);
-        self.scan_work_ += self.scan_price(work.reported);
-        --self.trial_left_;
-        ++self.trial_answered_;
-        if (self.trial_left_ == 0 || (self.trial_answered_ >= kFewestProbes && self.far_behind())) self.end_trial();
+        Trial& trial = self.trial_;
+        trial.tree_work += self.tree_price(work);
+        trial.scan_work += self.scan_price(work.reported);
+        --trial.left;
+        ++trial.answered;
+        if (trial.left == 0 || (trial.answered >= kFewestProbes && self.far_behind())) self.end_trial();
       }
     } price{*this, stats_};
     return counted(*tree_, query);
   }
-  // Prices the trial tree on radius queries at indexed states, spread over
-  // the scan's order, and ends the trial: the self-join's own decision.
+  // Joins the self-join to a trial and ends it on radius queries at indexed
+  // states, spread over the index's order: the join's own decision (with
+  // that of any kind on the same trial).
   void decide_join(double r) const {
-    const std::span<const Id> ids = linear_.ids();
+    Choice& c = choice(NnQuery::kAllPairs);
+    join_trial(c);
+    std::vector<Id> ids;
+    list(ids);
     std::vector<Neighbor> probe;
-    const std::size_t probes = std::min<std::size_t>(options_.probe_queries, ids.size());
-    trial_left_ = std::max<int>(int(probes), 1);
-    for (std::size_t j = 0; j < probes && on_trial(); ++j)
-      on_tree([&](const auto& tree) { tree.within(store()[ids[j * ids.size() / probes]], r, probe); });
-    if (on_trial()) end_trial();
+    const std::size_t probes = std::min<std::size_t>(trial_.left, ids.size());
+    for (std::size_t j = 0; j < probes && c.on == On::kTrial; ++j)
+      on_tree(NnQuery::kAllPairs,
+              [&](const auto& tree) { tree.within(store()[ids[j * ids.size() / probes]], r, probe); });
+    if (c.on == On::kTrial) end_trial();
   }
 
   // `query` on the inner index, called through its final type (no second
@@ -461,15 +572,14 @@ class AutoIndex final : public NearestNeighbors {
   bool prefilters_;    // scan_bounds_first()
   double bound_cost_;  // a state of the bounding pass, in distance evaluations
   double node_cost_;   // the trial tree's node visit, in distance evaluations
-  // The trial's state changes as queries are answered, and queries are
-  // const (one thread per index, as for every index's stats).
-  mutable std::size_t next_trial_;
-  mutable int trial_left_ = 0, trial_answered_ = 0;
-  mutable double tree_work_ = 0.0, scan_work_ = 0.0;
-  mutable bool settled_on_tree_ = false;
+  // The choices change as queries are answered, and queries are const (one
+  // thread per index, as for every index's stats).
+  mutable std::array<Choice, std::size(kDecided)> choices_;
+  mutable Trial trial_;
+  mutable bool scan_kept_ = true;  // linear_ holds every state (else tree_ does)
   mutable LinearIndex<S> linear_;
   mutable ScanBounds bounds_;                // the scanned states by coordinate, in linear_'s order
-  mutable std::unique_ptr<KdTree<S>> tree_;  // on trial, or settled on
+  mutable std::unique_ptr<KdTree<S>> tree_;  // while a kind is on it or on trial
 };
 
 }  // namespace nncd

@@ -65,7 +65,4 @@ std::unique_ptr<NearestNeighbors> make_index(std::string_view backend, const S& 
 /// backend (random_grid is built for one radius; the others take none).
 ComponentOptions with_radius(std::string_view backend, ComponentOptions options, double radius);
 
-/// The NN-query capability word of `query` ("nearest", "knn", ...).
-std::string_view nn_query_capability(NnQuery query);
-
 }  // namespace nncd

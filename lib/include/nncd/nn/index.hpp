@@ -24,6 +24,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nncd/nn/neighbor.hpp"
@@ -32,6 +33,9 @@
 namespace nncd {
 
 enum class NnQuery { kNearest, kNearestK, kWithin, kAllPairs, kInsert, kRemove };
+/// The NN-query capability word of `query` ("nearest", "knn", ...), as the
+/// registry's entries list them (defined in factory.cpp).
+std::string_view nn_query_capability(NnQuery query);
 
 class NearestNeighbors {
  public:
@@ -39,7 +43,8 @@ class NearestNeighbors {
 
   virtual std::string name() const = 0;
   /// The structure answering now: name(), except for a backend that picks
-  /// one (auto: "linear" or "kd_tree"), for the run record.
+  /// one (auto: "linear" or "kd_tree", each kind of query's where they
+  /// differ), for the run record.
   virtual std::string structure() const { return name(); }
   virtual bool exact() const { return true; }
   virtual bool supports(NnQuery) const { return true; }

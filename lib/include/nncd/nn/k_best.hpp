@@ -51,8 +51,8 @@ class KBest {
     if (best_.size() < k_) {
       best_.push_back(n);
       if (best_.size() == k_) {
-        if (sorted_) std::sort(best_.begin(), best_.end(), Closer{});
-        bound_ = sorted_ ? best_.back().distance : std::max_element(best_.begin(), best_.end(), Closer{})->distance;
+        if (sorted_) std::sort(best_.begin(), best_.end(), ClosestFirst{});
+        bound_ = sorted_ ? best_.back().distance : std::max_element(best_.begin(), best_.end(), ClosestFirst{})->distance;
       }
       return;
     }
@@ -74,13 +74,9 @@ class KBest {
   }
 
  private:
-  struct Closer {  // closer() as a type, so that the sort and select calls inline it
-    bool operator()(const Neighbor& a, const Neighbor& b) const { return closer(a, b); }
-  };
-
   // The cut layout's: keeps the k best of those held, the k-th last.
   void cut() {
-    std::nth_element(best_.begin(), best_.begin() + std::ptrdiff_t(k_ - 1), best_.end(), Closer{});
+    std::nth_element(best_.begin(), best_.begin() + std::ptrdiff_t(k_ - 1), best_.end(), ClosestFirst{});
     best_.resize(k_);
     bound_ = best_.back().distance;
   }

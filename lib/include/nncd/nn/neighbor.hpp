@@ -20,6 +20,10 @@ struct Neighbor {
 inline bool closer(const Neighbor& a, const Neighbor& b) {
   return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);
 }
+/// closer() as a type, so that the sort and select calls given it inline it.
+struct ClosestFirst {
+  bool operator()(const Neighbor& a, const Neighbor& b) const { return closer(a, b); }
+};
 
 /// One pair of an all-pairs query, i < j.
 struct NeighborPair {

@@ -1,5 +1,5 @@
-// auto: the linear scan while small, nncd's kd-tree once it pays
-// (nn/auto_index.hpp).
+// auto: the linear scan while small, nncd's kd-tree once it pays, per kind
+// of query (nn/auto_index.hpp).
 #include "maker.hpp"
 #include "nncd/core/format.hpp"
 #include "nncd/nn/auto_index.hpp"
@@ -33,8 +33,9 @@ NnBackendEntry auto_backend() {
   const AutoOptions defaults;
   return {
       {"auto",
-       "the linear scan, and from min_tree_size states a trial kd-tree that stays if its counted work on the next "
-       "probe_queries queries is below the scan's (else tried again at twice the size)",
+       "per kind of query, the linear scan, and from min_tree_size states a trial kd-tree that stays for the kinds on "
+       "trial if its counted work on their next probe_queries queries is below the scan's (else tried again at twice "
+       "the size); kinds asked together are decided together",
        {"exact", "nearest", "knn", "within", "all_pairs", "self_join", "insert", "remove", "default"},
        {int_option("min_tree_size", "the size of the first trial tree", 1, 1 << 30, defaults.min_tree_size),
         int_option("probe_queries", "the queries a trial tree answers before auto decides", 1, 1 << 20,
