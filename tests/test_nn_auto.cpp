@@ -13,6 +13,7 @@
 #include "nn_oracle.hpp"
 #include "nncd/core/rng.hpp"
 #include "nncd/nn/auto_index.hpp"
+#include "nncd/nn/kd_tree.hpp"
 #include "nncd/nn/linear.hpp"
 #include "nncd/nn/scan_bounds.hpp"
 #include "nncd/space/euclidean.hpp"
@@ -206,10 +207,21 @@ TEST(AutoIndex, AWonTrialStaysALostOneIsTriedAgainAtTwiceTheSize) {
   wins.reset_stats();
   EXPECT_EQ(wins.nearest(store[3])->id, 3u);
   EXPECT_TRUE(wins.on_trial(kNearest));
-  EXPECT_EQ(wins.structure(), "linear");   // not settled while on trial
-  EXPECT_GT(wins.stats().dist_evals, 0u);  // the trial tree's, counted as auto's
-  EXPECT_LT(wins.stats().dist_evals, 20u);
-  EXPECT_GT(wins.stats().nodes_visited, 0u);
+  EXPECT_EQ(wins.structure(), "linear");  // not settled while on trial
+  {
+    // The trial tree's work, counted as auto's, once: a kd-tree built the
+    // same way does the same.
+    KdTree<RealVector> same(space, store, AutoOptions{}.tree);
+    std::vector<Id> first(20);
+    for (Id id = 0; id < 20; ++id) first[id] = id;
+    same.build(first);
+    same.nearest(store[3]);
+    EXPECT_EQ(wins.stats().dist_evals, same.stats().dist_evals);
+    EXPECT_EQ(wins.stats().nodes_visited, same.stats().nodes_visited);
+    EXPECT_EQ(wins.stats().reported, 1u);
+    EXPECT_LT(wins.stats().dist_evals, 20u);
+    EXPECT_GT(wins.stats().nodes_visited, 0u);
+  }
   wins.insert(20);  // inserts reach the trial tree too
   EXPECT_EQ(wins.nearest(store[20])->id, 20u);
   EXPECT_TRUE(wins.remove(20));                 // and removals
@@ -332,9 +344,15 @@ TEST(AutoIndex, DecidesAKindFirstAskedLaterOnItsOwn) {
   for (Id id = 0; id < n; id += 3) ASSERT_EQ(index.remove(id), linear.remove(id));
   EXPECT_EQ(index.size(), linear.size());
   expect_answers_as_the_scan(index, linear, store, 40, 0.2);
-  // A kind first asked now has a trial of its own, on the kept tree.
-  index.nearest_k(store[1], 5, out);
-  EXPECT_TRUE(index.on_trial(NnQuery::kNearestK));
+  // A kind first asked now has a trial of its own, on the kept tree, with
+  // the scan's answers.
+  std::vector<Neighbor> want;
+  for (Id q = 0; q < 8; ++q) {
+    index.nearest_k(store[q], 5, out);
+    linear.nearest_k(store[q], 5, want);
+    ASSERT_EQ(out, want) << "query " << q;
+    EXPECT_TRUE(index.on_trial(NnQuery::kNearestK));
+  }
   EXPECT_EQ(index.structure(), "nearest:kd_tree,knn:linear,within:linear");
 
   // Asked together from the start, nearest and R-NN share one trial, and
@@ -371,6 +389,83 @@ TEST(AutoIndex, RebuildsTheScanForAKindThatNeedsIt) {
   linear.within(store[7], 0.3, want);
   EXPECT_EQ(got, want);
   expect_answers_as_the_scan(index, linear, store, 400, 0.3);
+}
+
+// A self-join on an index whose scan was dropped, and one that finds a
+// trial under way: at its start it joins it (and decides its kinds with
+// it), past its start it ends it first; on every structure its pairs are
+// the scan's.
+TEST(AutoIndex, SelfJoinAfterOtherKinds) {
+  const RealVector space(3);
+  const StateStore store = sampled_store(space, 400, 12);
+  std::vector<Id> all(400);
+  for (Id id = 0; id < 400; ++id) all[id] = id;
+  LinearIndex<RealVector> linear(space, store);
+  linear.build(all);
+  std::vector<NeighborPair> pairs, want;
+  const double r = 0.1;
+  linear.all_pairs_within(r, want);
+  ASSERT_FALSE(want.empty());
+
+  AutoIndex<RealVector> dropped(space, store, options_of(0.0, 300, 3));
+  dropped.build(all);
+  for (Id q = 0; q < 3; ++q) dropped.nearest(store[q]);
+  ASSERT_FALSE(dropped.keeps_scan());
+  dropped.all_pairs_within(r, pairs);  // its own trial, on the tree alone
+  EXPECT_EQ(dropped.structure(NnQuery::kAllPairs), "kd_tree");
+  EXPECT_FALSE(dropped.keeps_scan());
+  EXPECT_EQ(pairs, want);
+
+  AutoIndex<RealVector> small(space, store, options_of(0.0, 300, 3));
+  small.build(all);
+  for (Id q = 0; q < 3; ++q) small.nearest(store[q]);
+  for (Id id = 0; id < 150; ++id) ASSERT_TRUE(small.remove(id));
+  LinearIndex<RealVector> rest(space, store);
+  rest.build(std::span<const Id>(all).subspan(150));
+  std::vector<NeighborPair> rest_pairs;
+  rest.all_pairs_within(r, rest_pairs);
+  small.all_pairs_within(r, pairs);  // 250 states, below its trial: the scan, rebuilt
+  EXPECT_TRUE(small.keeps_scan());
+  EXPECT_EQ(small.structure(NnQuery::kAllPairs), "linear");
+  EXPECT_EQ(pairs, rest_pairs);
+
+  AutoIndex<RealVector> start(space, store, options_of(0.0, 100, 8));
+  start.build(all);
+  start.nearest(store[0]);
+  start.all_pairs_within(r, pairs);  // joins the nearest queries' trial
+  EXPECT_FALSE(start.on_trial(NnQuery::kNearest));
+  EXPECT_EQ(start.structure(), "kd_tree");
+  EXPECT_EQ(pairs, want);
+
+  AutoIndex<RealVector> late(space, store, options_of(0.0, 100, 8));
+  late.build(all);
+  for (Id q = 0; q < 5; ++q) late.nearest(store[q]);
+  ASSERT_TRUE(late.on_trial(NnQuery::kNearest));
+  late.all_pairs_within(r, pairs);  // ends it, then has its own
+  EXPECT_FALSE(late.on_trial(NnQuery::kNearest));
+  EXPECT_EQ(late.structure(), "kd_tree");
+  EXPECT_EQ(pairs, want);
+}
+
+// A kind asked after a trial's start does not join it: it scans until the
+// trial ends, then has its own.
+TEST(AutoIndex, AKindAskedLateWaitsForItsOwnTrial) {
+  const RealVector space(3);
+  const StateStore store = sampled_store(space, 400, 13);
+  AutoIndex<RealVector> index(space, store, options_of(0.0, 100, 8));
+  for (Id id = 0; id < 400; ++id) index.insert(id);
+  for (Id q = 0; q < AutoIndex<RealVector>::kFewestProbes; ++q) index.nearest(store[q]);
+  ASSERT_TRUE(index.on_trial(NnQuery::kNearest));
+  std::vector<Neighbor> out;
+  index.reset_stats();
+  index.within(store[0], 0.1, out);
+  EXPECT_FALSE(index.on_trial(NnQuery::kWithin));
+  EXPECT_EQ(index.stats().nodes_visited, 0u);  // the scan's
+  while (index.on_trial(NnQuery::kNearest)) index.nearest(store[0]);
+  EXPECT_EQ(index.structure(NnQuery::kNearest), "kd_tree");
+  EXPECT_TRUE(index.keeps_scan());  // R-NN was asked, and answers on it
+  index.within(store[0], 0.1, out);
+  EXPECT_TRUE(index.on_trial(NnQuery::kWithin));
 }
 
 // A self-join on trial is decided before it runs, by radius queries at

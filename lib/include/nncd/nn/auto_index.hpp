@@ -15,7 +15,7 @@
 //    Its next query then joins a trial: a kd-tree built from every state
 //    (or the one another kind keeps) answers the next probe_queries queries
 //    of the kinds on trial (its answers are exact, so they are auto's),
-//    while inserts and removals reach the scan and the tree alike.
+//    while inserts and removals reach every structure the index keeps.
 //  * It prices each trial query twice, in distance evaluations, from work
 //    that is counted, not timed (so the same run makes the same choice on
 //    any machine and load): the tree's as it did it, dist_evals + node_cost
@@ -34,15 +34,18 @@
 //    decided together, on their summed prices: the tree's upkeep on inserts
 //    is in node_cost, fitted on such mixes, so it is priced right only for
 //    the mix (decided each on its own, RRT*'s nearest queries took the tree
-//    in R^8 at 10^4 states and ran 0.90x, docs/PERFORMANCE.md). A kind first
-//    asked after a trial has one of its own, so one structure can win one
-//    kind and lose another on the same states (R^12 at 10^5: nearest 62 us
-//    on the tree, R-NN at the tree's radius 733 us on it, 150 us scanned).
-//  * The tree is kept while a kind is on it or on trial, the scan while a
-//    kind asked so far answers on it: an index whose kinds differ keeps
-//    both, and pays both upkeeps on an insert. A kind first asked once the
-//    scan is gone gets it back, rebuilt from the tree, if it does not start
-//    on a trial.
+//    in R^8 at 10^4 states: 0.84x for them, 0.90x for the run,
+//    docs/PERFORMANCE.md). A kind joins a trial only at its start (before
+//    kFewestProbes queries); one asked later scans until it has a trial of
+//    its own, so one structure can win one kind and lose another on the
+//    same states (R^12 at 10^5: nearest 62 us on the tree, R-NN at the
+//    tree's radius 733 us on it, 150 us scanned). A self-join that finds a
+//    trial past its start ends it first.
+//  * The tree is kept while a kind is on it or on trial. The scan is
+//    dropped when a won trial leaves every kind asked so far on the tree,
+//    and rebuilt from the tree when a kind needs it again (one asked later,
+//    or one whose trial lost): an index whose kinds differ keeps both, and
+//    pays both upkeeps on an insert.
 //
 // node_cost and the bound costs are options of the registry entry; their
 // defaults are fitted by tools/calibrate_auto.py from bench's NN_Grow
@@ -101,6 +104,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -314,19 +318,23 @@ class AutoIndex final : public NearestNeighbors {
   std::size_t first_trial() const { return std::size_t(std::max(1, options_.min_tree_size)); }
 
   // Whether the tree answers this query of `kind`: it does on the tree and
-  // on trial, and the kind joins a trial here (the one under way, or a new
-  // one) once the index has grown to its next. Otherwise the scan answers,
-  // rebuilt if every kind asked before was on the tree.
+  // on trial, and the kind joins a trial here (a new one, or one at its
+  // start) once the index has grown to its next. Otherwise the scan
+  // answers, rebuilt if it was dropped.
   bool tree_answers(NnQuery kind) const {
     Choice& c = choice(kind);
     c.asked = true;
-    if (c.on == On::kScan && size() >= c.next_trial) join_trial(c);
+    if (c.on == On::kScan && size() >= c.next_trial && may_join()) join_trial(c);
     if (c.on != On::kScan) return true;
     keep_scan();
     return false;
   }
   // The trial (the header): the tree is built from every state, unless a
   // kind is on one already.
+  // A kind joins a trial under way only at its start, before it can end
+  // early: a kind asked later is not decided on the others' prices, and
+  // waits, scanning, for a trial of its own.
+  bool may_join() const { return !trial_.under_way() || trial_.answered < kFewestProbes; }
   void join_trial(Choice& c) const {
     if (!trial_.under_way()) {
       if (!tree_) {
@@ -353,7 +361,7 @@ class AutoIndex final : public NearestNeighbors {
   // scan until twice (far behind: four times) the size.
   void end_trial() const {
     const bool won = trial_.tree_work < trial_.scan_work;
-    const std::size_t next = (far_behind() ? 4 : 2) * size();
+    const std::size_t next = std::max(first_trial(), (far_behind() ? 4 : 2) * size());
     trial_.left = 0;
     for (Choice& c : choices_) {
       if (c.on != On::kTrial) continue;
@@ -392,28 +400,35 @@ class AutoIndex final : public NearestNeighbors {
   template <class Query>
   decltype(auto) on_tree(NnQuery kind, Query&& query) const {
     if (choice(kind).on != On::kTrial) return counted(*tree_, query);
-    struct Price {
-      const AutoIndex& self;
-      NnStats before;
-      ~Price() {
-        const NnStats& after = self.stats_;
-        const NnStats work{after.dist_evals - before.dist_evals, after.nodes_visited - before.nodes_visited,
-                           after.reported - before.reported};
-        Trial& trial = self.trial_;
-        trial.tree_work += self.tree_price(work);
-        trial.scan_work += self.scan_price(work.reported);
-        --trial.left;
-        ++trial.answered;
-        if (trial.left == 0 || (trial.answered >= kFewestProbes && self.far_behind())) self.end_trial();
-      }
-    } price{*this, stats_};
-    return counted(*tree_, query);
+    // Priced after the query, not in a destructor: ending the trial may
+    // rebuild the scan, which allocates.
+    const NnStats before = stats_;
+    if constexpr (std::is_void_v<std::invoke_result_t<Query&, const KdTree<S>&>>) {
+      counted(*tree_, query);
+      price_trial_query(before);
+    } else {
+      auto answer = counted(*tree_, query);
+      price_trial_query(before);
+      return answer;
+    }
+  }
+  // Adds a trial query's work since `before` to both prices; ends the trial
+  // after its last query, or early where the tree is far behind.
+  void price_trial_query(const NnStats& before) const {
+    const NnStats work{stats_.dist_evals - before.dist_evals, stats_.nodes_visited - before.nodes_visited,
+                       stats_.reported - before.reported};
+    trial_.tree_work += tree_price(work);
+    trial_.scan_work += scan_price(work.reported);
+    --trial_.left;
+    ++trial_.answered;
+    if (trial_.left == 0 || (trial_.answered >= kFewestProbes && far_behind())) end_trial();
   }
   // Joins the self-join to a trial and ends it on radius queries at indexed
   // states, spread over the index's order: the join's own decision (with
   // that of any kind on the same trial).
   void decide_join(double r) const {
     Choice& c = choice(NnQuery::kAllPairs);
+    if (!may_join()) end_trial();  // the kinds on it are decided on what they answered
     join_trial(c);
     std::vector<Id> ids;
     list(ids);

@@ -46,7 +46,10 @@ class LinearIndex final : public NearestNeighbors {
   std::size_t size() const override { return ids_.size(); }
   void list(std::vector<Id>& out) const override { out = ids_; }
 
-  std::optional<Neighbor> nearest(const double* q) const override {
+  // The scans are never inlined: auto's plain scan (nn/auto_index.hpp) then
+  // runs this very code, not a copy compiled into its own queries, which
+  // was 1-2% slower than `linear` on SE(2)^8 (docs/PERFORMANCE.md).
+  [[gnu::noinline]] std::optional<Neighbor> nearest(const double* q) const override {
     std::optional<Neighbor> best;
     for (Id id : ids_) {
       const Neighbor n{id, space_.distance(q, store()[id])};
@@ -57,7 +60,7 @@ class LinearIndex final : public NearestNeighbors {
     return best;
   }
 
-  void nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const override {
+  [[gnu::noinline]] void nearest_k(const double* q, std::size_t k, std::vector<Neighbor>& out) const override {
     KBest best(k, out);
     if (k > 0)
       for (Id id : ids_) best.offer(id, space_.distance(q, store()[id]));
@@ -66,7 +69,7 @@ class LinearIndex final : public NearestNeighbors {
     stats_.reported += out.size();
   }
 
-  void within(const double* q, double r, std::vector<Neighbor>& out) const override {
+  [[gnu::noinline]] void within(const double* q, double r, std::vector<Neighbor>& out) const override {
     out.clear();
     for (Id id : ids_) {
       const double d = space_.distance(q, store()[id]);
