@@ -52,7 +52,8 @@ class KBest {
       best_.push_back(n);
       if (best_.size() == k_) {
         if (sorted_) std::sort(best_.begin(), best_.end(), ClosestFirst{});
-        bound_ = sorted_ ? best_.back().distance : std::max_element(best_.begin(), best_.end(), ClosestFirst{})->distance;
+        bound_ =
+            sorted_ ? best_.back().distance : std::max_element(best_.begin(), best_.end(), ClosestFirst{})->distance;
       }
       return;
     }
