@@ -194,9 +194,7 @@ class AutoIndex final : public NearestNeighbors {
 
   void build(std::span<const Id> ids) override {
     clear();
-    linear_.build(ids);
-    if (prefilters_)
-      for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
+    scan_from(ids);
   }
   void insert(Id id) override {
     if (scan_kept_) {
@@ -291,7 +289,7 @@ class AutoIndex final : public NearestNeighbors {
         linear_(space_, store),
         bounds_(prefilters_ ? ScanBounds(atoms) : ScanBounds()) {
     if (options_.probe_queries < 1) throw std::invalid_argument("AutoIndex: probe_queries must be >= 1");
-    for (Choice& c : choices_) c.next_trial = first_trial();
+    clear();
   }
 
   // A kind of query's choice (the header): on the scan, on trial, or on the
@@ -391,10 +389,14 @@ class AutoIndex final : public NearestNeighbors {
     if (scan_kept_) return;
     std::vector<Id> ids;
     tree_->list(ids);
+    scan_from(ids);
+    scan_kept_ = true;
+  }
+  // The scan of `ids`, with their bounding columns where it bounds first.
+  void scan_from(std::span<const Id> ids) const {
     linear_.build(ids);
     if (prefilters_)
       for (Id id : linear_.ids()) bounds_.push_back(store()[id]);
-    scan_kept_ = true;
   }
   // A query of `kind` on the tree, priced while that kind is on trial.
   template <class Query>
